@@ -1,0 +1,51 @@
+# The two commands a newcomer needs: `make demo` and `make test`.
+# Both install what is missing first (`make setup`, idempotent).
+VENV   := .venv
+PY     := $(VENV)/bin/python
+HIDEM  := $(VENV)/bin/hidem
+STAMP  := $(VENV)/.setup-stamp
+RUNS   ?= runs
+
+.PHONY: setup demo test test-fast validate bench perf study clean help
+
+help:
+	@echo "make demo      run the demo terminus (configs/demo.toml) into $(RUNS)/demo and post-process it"
+	@echo "make test      run the test suite (unit + small-block YADE tests; not the slow ones)"
+	@echo "make validate  slow validation suite and docs/validation.md"
+	@echo "make bench     benchmarks (packing, per-step cost) -> benchmarks/results/"
+	@echo "make perf      speed-accuracy charts -> docs/performance.md"
+	@echo "make study     the Bowdoin study runs -> docs/study.md"
+	@echo "make setup     install Debian packages, .venv and the project (done by the targets above)"
+
+setup: $(STAMP)
+
+$(STAMP): setup.sh pyproject.toml
+	./setup.sh
+	@touch $(STAMP)
+
+demo: setup
+	$(HIDEM) run configs/demo.toml --out $(RUNS)/demo --force
+	$(HIDEM) post $(RUNS)/demo
+
+test: setup
+	$(PY) -m pytest -m "not slow" -q
+
+test-fast: setup
+	$(PY) -m pytest -m "not slow and not yade" -q
+
+validate: setup
+	$(PY) -m pytest -m "slow" -q
+	$(PY) -m yade_scripts.validation_report --out docs/validation.md
+
+bench: setup
+	$(PY) benchmarks/bench_packing.py
+	$(PY) benchmarks/bench_step.py
+
+perf: setup
+	$(PY) benchmarks/speed_accuracy.py --out docs/performance.md
+
+study: setup
+	$(PY) -m yade_scripts.study --out $(RUNS)/study --doc docs/study.md
+
+clean:
+	rm -rf $(RUNS) .pytest_cache

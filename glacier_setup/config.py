@@ -1,0 +1,585 @@
+"""One validated configuration: defaults file -> scene file -> ``--set`` overrides.
+
+The flow is one-way (see the developers' guide): ``configs/defaults.toml``
+holds every key with its default and unit; a scene file overrides what it
+changes; ``--set section.key=value`` overrides last. The merged mapping is
+validated once into the frozen dataclasses below. Anything wrong (unknown
+key, wrong type, out-of-range value, inconsistent combination) raises
+:class:`ConfigError`, whose message names the key, the value given, where it
+came from and what is allowed.
+
+The dataclasses carry no defaults on purpose: the defaults live only in
+``configs/defaults.toml`` (a test checks that both describe the same keys).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import tomllib
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+DEFAULTS_PATH = Path(__file__).resolve().parent.parent / "configs" / "defaults.toml"
+
+
+class ConfigError(ValueError):
+    """A configuration problem; ``errors`` holds one line per problem."""
+
+    def __init__(self, errors: list[str] | str):
+        self.errors = [errors] if isinstance(errors, str) else list(errors)
+        super().__init__("\n".join(self.errors))
+
+
+# --------------------------------------------------------------------------
+# Field metadata helpers
+# --------------------------------------------------------------------------
+
+def num(unit: str = "", gt=None, ge=None, lt=None, le=None):
+    """Metadata for a numeric key with optional bounds (unit for messages)."""
+    return field(metadata=dict(unit=unit, gt=gt, ge=ge, lt=lt, le=le))
+
+
+def choice(*options: str):
+    """Metadata for a string key restricted to ``options``."""
+    return field(metadata=dict(choices=options))
+
+
+def text():
+    """Metadata for a free string key (e.g. a path)."""
+    return field(metadata=dict())
+
+
+def flag():
+    """Metadata for a boolean key."""
+    return field(metadata=dict())
+
+
+def num_list(unit: str = "", length: tuple[int, ...] | None = None, ge=None):
+    """Metadata for a list of numbers (optionally of given allowed lengths)."""
+    return field(metadata=dict(unit=unit, length=length, ge=ge))
+
+
+def num_or_auto(unit: str = "", gt=None):
+    """Metadata for a key that is a positive number or the string "auto"."""
+    return field(metadata=dict(unit=unit, gt=gt, auto=True))
+
+
+# --------------------------------------------------------------------------
+# Sections (keys and meanings: configs/defaults.toml)
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SceneCfg:
+    kind: str = choice("block", "terminus", "grid")
+    length: float = num("m", gt=0)
+    width: float = num("m", gt=0)
+    height: float = num("m", gt=0)
+    base_z: float = num("m")
+
+
+@dataclass(frozen=True)
+class TerminusCfg:
+    front_thickness: float = num("m", gt=0)
+    front_bed: float = num("m")
+    surface_slope: float = num("m/m", ge=-1, le=1)
+    bed_slope: float = num("m/m", ge=-1, le=1)
+    groove_depth: float = num("m", ge=0)
+    groove_spacing: float = num("m", gt=0)
+    groove_width: float = num("m", gt=0)
+    grid_spacing: float = num("m", gt=0)
+
+
+@dataclass(frozen=True)
+class UndercutCfg:
+    shape: str = choice("box", "wedge")
+    front_depth: float = num("m", ge=0)
+    front_height: float = num("m", ge=0)
+    plume_y: tuple = num_list("m")
+    plume_width: float = num("m", ge=0)
+    plume_depth: float = num("m", ge=0)
+    plume_height: float = num("m", ge=0)
+
+
+@dataclass(frozen=True)
+class GridCfg:
+    file: str = text()
+    format: str = choice("auto", "hidem", "netcdf", "hdf5")
+    surface_file: str = text()
+    base_file: str = text()
+    bed_file: str = text()
+    friction_file: str = text()
+    crop: tuple = num_list("m", length=(0, 4))
+
+
+@dataclass(frozen=True)
+class SmoothingCfg:
+    surface_kernel: int = num("cells", ge=0)
+
+
+@dataclass(frozen=True)
+class ParticlesCfg:
+    diameter: float = num("m", gt=0)
+    lattice: str = choice("hcp", "fcc")
+    min_layers: int = num("layers", ge=1)
+
+
+@dataclass(frozen=True)
+class IceCfg:
+    density: float = num("kg m^-3", gt=0)
+    young: float = num("Pa", gt=0)
+
+
+@dataclass(frozen=True)
+class BondsCfg:
+    beam_width: float = num("1", gt=0, le=2)
+
+
+@dataclass(frozen=True)
+class ContactCfg:
+    young: float = num("Pa", gt=0)
+    poisson: float = num("1", ge=0, lt=0.5)
+    friction_angle: float = num("deg", ge=0, lt=90)
+    restitution: float = num("1", gt=0, le=1)
+    bed_young: float = num("Pa", gt=0)
+    bed_friction_angle: float = num("deg", ge=0, lt=90)
+
+
+@dataclass(frozen=True)
+class DampingCfg:
+    mode: str = choice("viscous", "newton", "contact")
+    pair_ratio: float = num("1", ge=0, le=2)
+    newton: float = num("1", ge=0, lt=1)
+
+
+@dataclass(frozen=True)
+class GravityCfg:
+    g: float = num("m s^-2", ge=0)
+
+
+@dataclass(frozen=True)
+class WaterCfg:
+    enabled: bool = flag()
+    sea_level: float = num("m")
+    density: float = num("kg m^-3", gt=0)
+
+
+@dataclass(frozen=True)
+class DragCfg:
+    air: float = num("kg s^-1 m^-2", ge=0)
+    water: float = num("kg s^-1 m^-2", ge=0)
+    friction_scale: float = num("1", ge=0)
+    waterline_width: float = num("d", gt=0)
+    bed_zone: float = num("d", ge=0)
+    bed_transition: float = num("d", gt=0)
+    levels: int = num("1", ge=1, le=1000)
+    update_interval: int = num("steps", ge=1)
+
+
+@dataclass(frozen=True)
+class BedCfg:
+    kind: str = choice("flat", "grid", "none")
+    z: float = num("m")
+    friction: float = num("Pa s m^-1", ge=0)
+
+
+@dataclass(frozen=True)
+class FractureCfg:
+    enabled: bool = flag()
+    after_time: float = num("s", ge=0)
+    strain_threshold: float = num("1", gt=0, lt=1)
+    bending_weight: float = num("rad^-1", ge=0)
+    rotation_measure: str = choice("angle", "max_component")
+    check_interval: int = num("steps", ge=1)
+
+
+@dataclass(frozen=True)
+class RunCfg:
+    duration: float = num("s", gt=0)
+    dt: Any = num_or_auto("s", gt=0)
+    dt_safety: float = num("1", gt=0, le=1)
+    allow_unstable_dt: bool = flag()
+    output_interval: float = num("s", gt=0)
+    series_interval: float = num("s", ge=0)
+    threads: int = num("threads", ge=1, le=256)
+    seed: int = num("1", ge=0)
+    checkpoint_interval: float = num("s", ge=0)
+    max_speed: float = num("m s^-1", gt=0)
+
+
+@dataclass(frozen=True)
+class BoundaryCfg:
+    fix_upstream: float = num("m", ge=0)
+    lateral: str = choice("free", "slip", "fixed")
+
+
+@dataclass(frozen=True)
+class OutputCfg:
+    frames: bool = flag()
+
+
+@dataclass(frozen=True)
+class Config:
+    """The validated configuration (one attribute per TOML section)."""
+
+    scene: SceneCfg
+    terminus: TerminusCfg
+    undercut: UndercutCfg
+    grid: GridCfg
+    smoothing: SmoothingCfg
+    particles: ParticlesCfg
+    ice: IceCfg
+    bonds: BondsCfg
+    contact: ContactCfg
+    damping: DampingCfg
+    gravity: GravityCfg
+    water: WaterCfg
+    drag: DragCfg
+    bed: BedCfg
+    fracture: FractureCfg
+    run: RunCfg
+    boundary: BoundaryCfg
+    output: OutputCfg
+
+    # ---- derived helpers -------------------------------------------------
+    @property
+    def series_interval(self) -> float:
+        """s, sampling interval of /series (run.series_interval or output_interval/10)."""
+        si = self.run.series_interval
+        return si if si > 0 else self.run.output_interval / 10.0
+
+    def to_dict(self) -> dict:
+        """Plain nested dict (lists for tuples), the resolved configuration."""
+        out = {}
+        for sec in dataclasses.fields(self):
+            obj = getattr(self, sec.name)
+            out[sec.name] = {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return out
+
+    def to_toml(self) -> str:
+        """The resolved configuration as TOML text (round-trips through load)."""
+        return dump_toml(self.to_dict())
+
+    def replace(self, **dotted: Any) -> "Config":
+        """A new validated Config with ``{"section.key": value}`` overrides."""
+        raw = self.to_dict()
+        origins = {}
+        for k, v in dotted.items():
+            _set_dotted(raw, k, v, origins, "replace()")
+        return validate(raw, origins)
+
+
+def _plain(v):
+    return list(v) if isinstance(v, tuple) else v
+
+
+SECTIONS: dict[str, type] = {f.name: typing.get_type_hints(Config)[f.name] for f in dataclasses.fields(Config)}
+
+
+def schema_keys() -> list[str]:
+    """All dotted keys known to the schema, e.g. ``"scene.length"``."""
+    return [f"{s}.{f.name}" for s, cls in SECTIONS.items() for f in dataclasses.fields(cls)]
+
+
+# --------------------------------------------------------------------------
+# Loading and merging
+# --------------------------------------------------------------------------
+
+def _read_toml(path: Path) -> dict:
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError(f"config file not found: {path}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"config path is a directory, not a TOML file: {path}") from None
+    except PermissionError:
+        raise ConfigError(f"config file is not readable (permission denied): {path}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a text (UTF-8) TOML file") from None
+
+
+def _close_matches(name: str, options) -> str:
+    import difflib
+
+    m = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean '{m[0]}'?)" if m else ""
+
+
+def _set_dotted(raw: dict, key: str, value: Any, origins: dict, origin: str) -> None:
+    parts = key.split(".")
+    if len(parts) != 2 or not all(parts):
+        raise ConfigError(f"{origin}: '{key}' is not of the form section.key")
+    sec, name = parts
+    if sec not in SECTIONS:
+        raise ConfigError(f"{origin}: unknown section '{sec}' in '{key}'{_close_matches(sec, SECTIONS)}")
+    names = [f.name for f in dataclasses.fields(SECTIONS[sec])]
+    if name not in names:
+        raise ConfigError(f"{origin}: unknown key '{key}'{_close_matches(name, names)}; "
+                          f"keys of [{sec}]: {', '.join(names)}")
+    raw.setdefault(sec, {})[name] = value
+    origins[key] = origin
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Parse ``section.key=value``; the value is TOML (bare words are strings)."""
+    if "=" not in text:
+        raise ConfigError(f"--set '{text}': expected section.key=value")
+    key, _, val = text.partition("=")
+    key, val = key.strip(), val.strip()
+    try:
+        value = tomllib.loads(f"v = {val}")["v"]
+    except tomllib.TOMLDecodeError:
+        if val and all(c.isalnum() or c in "_-./" for c in val):
+            value = val  # a bare word such as terminus or configs/x.txt
+        else:
+            raise ConfigError(f"--set '{text}': value '{val}' is not a TOML value "
+                              "(quote strings, e.g. scene.kind=\"grid\")") from None
+    return key, value
+
+
+def merge_file(raw: dict, data: dict, origins: dict, origin: str, base_dir: Path | None) -> None:
+    """Merge a parsed TOML mapping into ``raw``, rejecting unknown sections/keys."""
+    errors = []
+    for sec, table in data.items():
+        if not isinstance(table, dict):
+            errors.append(f"{origin}: '{sec}' must be a [section] table, got {table!r}")
+            continue
+        for name, value in table.items():
+            if isinstance(value, dict):
+                errors.append(f"{origin}: {sec}.{name} is a nested table; only [section] key = value is allowed")
+                continue
+            try:
+                if base_dir is not None and sec == "grid" and name.endswith("file") and isinstance(value, str) and value:
+                    p = Path(value)
+                    value = str(p if p.is_absolute() else (base_dir / p).resolve())
+                _set_dotted(raw, f"{sec}.{name}", value, origins, origin)
+            except ConfigError as exc:
+                errors.extend(exc.errors)
+    if errors:
+        raise ConfigError(errors)
+
+
+def load_raw(path: str | Path | None = None, overrides: list[str] | tuple = (),
+             extra: dict[str, Any] | None = None) -> tuple[dict, dict]:
+    """Merge defaults, the scene file and overrides into a raw nested dict.
+
+    Returns ``(raw, origins)`` where ``origins`` maps dotted keys to where the
+    value came from (for error messages).
+    """
+    raw: dict = {}
+    origins: dict = {}
+    merge_file(raw, _read_toml(DEFAULTS_PATH), origins, "defaults.toml", None)
+    if path is not None:
+        p = Path(path)
+        merge_file(raw, _read_toml(p), origins, str(p), p.resolve().parent)
+    for k, v in (extra or {}).items():
+        _set_dotted(raw, k, v, origins, "sweep")
+    for item in overrides:
+        k, v = parse_override(item)
+        if k.startswith("grid.") and k.endswith("file") and isinstance(v, str) and v:
+            v = str(Path(v).resolve())
+        _set_dotted(raw, k, v, origins, f"--set {item}")
+    return raw, origins
+
+
+def load_config(path: str | Path | None = None, overrides: list[str] | tuple = (),
+                extra: dict[str, Any] | None = None) -> Config:
+    """Load, merge and validate a configuration (see module docstring)."""
+    raw, origins = load_raw(path, overrides, extra)
+    return validate(raw, origins)
+
+
+# --------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------
+
+def _fmt(v) -> str:
+    return json.dumps(v) if isinstance(v, str) else repr(v)
+
+
+def _check_value(key: str, value: Any, hint: Any, meta: dict, where: str) -> tuple[Any, list[str]]:
+    unit = meta.get("unit", "")
+    u = f" {unit}" if unit and unit != "1" else ""
+    bad = lambda what: [f"{key} = {_fmt(value)} ({where}): {what}"]  # noqa: E731
+
+    if meta.get("auto"):
+        if value == "auto":
+            return value, []
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return None, bad(f'must be "auto" or a number in{u or " s"}')
+        value = float(value)
+    elif hint is bool:
+        if not isinstance(value, bool):
+            return None, bad("must be true or false")
+        return value, []
+    elif hint is str:
+        if not isinstance(value, str):
+            return None, bad("must be a string" + (f": one of {', '.join(map(_fmt, meta['choices']))}" if meta.get("choices") else ""))
+        if meta.get("choices") and value not in meta["choices"]:
+            return None, bad(f"must be one of {', '.join(map(_fmt, meta['choices']))}")
+        return value, []
+    elif hint is tuple:
+        if not isinstance(value, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+            return None, bad(f"must be a list of numbers{u and ' in' + u}")
+        n = meta.get("length")
+        if n and len(value) not in n:
+            return None, bad(f"must have {' or '.join(map(str, n))} entries, got {len(value)}")
+        if any(not math.isfinite(x) for x in value):
+            return None, bad("entries must be finite")
+        if meta.get("ge") is not None and any(x < meta["ge"] for x in value):
+            return None, bad(f"entries must be >= {meta['ge']}{u}")
+        return tuple(float(x) for x in value), []
+    elif hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer():
+                value = int(value)
+            else:
+                return None, bad("must be an integer")
+    elif hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return None, bad(f"must be a number{u and ' in' + u}")
+        value = float(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None, bad("must be finite")
+    for op, test, word in (("gt", lambda a, b: a > b, ">"), ("ge", lambda a, b: a >= b, ">="),
+                           ("lt", lambda a, b: a < b, "<"), ("le", lambda a, b: a <= b, "<=")):
+        lim = meta.get(op)
+        if lim is not None and not test(value, lim):
+            return None, bad(f"must be {word} {lim}{u}")
+    return value, []
+
+
+def validate(raw: dict, origins: dict | None = None) -> Config:
+    """Validate a merged raw mapping into a :class:`Config` (all errors at once)."""
+    origins = origins or {}
+    errors: list[str] = []
+    sections = {}
+    for sec, cls in SECTIONS.items():
+        table = raw.get(sec, {})
+        hints = typing.get_type_hints(cls)
+        values = {}
+        for f in dataclasses.fields(cls):
+            key = f"{sec}.{f.name}"
+            if f.name not in table:
+                errors.append(f"{key}: missing (it has no default in {DEFAULTS_PATH.name})")
+                continue
+            v, errs = _check_value(key, table[f.name], hints[f.name], dict(f.metadata), origins.get(key, "given"))
+            errors.extend(errs)
+            values[f.name] = v
+        known = {f.name for f in dataclasses.fields(cls)}
+        for name in table:
+            if name not in known:
+                errors.append(f"{sec}.{name}: unknown key{_close_matches(name, known)}")
+        if not errors:
+            sections[sec] = cls(**values)
+    for sec in raw:
+        if sec not in SECTIONS:
+            errors.append(f"[{sec}]: unknown section{_close_matches(sec, SECTIONS)}")
+    if errors:
+        raise ConfigError(errors)
+    cfg = Config(**sections)
+    errors = consistency_errors(cfg, origins)
+    if errors:
+        raise ConfigError(errors)
+    return cfg
+
+
+def consistency_errors(cfg: Config, origins: dict | None = None) -> list[str]:
+    """Checks that involve several keys; returns one message per problem."""
+    o = origins or {}
+    e = []
+
+    def where(*keys):
+        return ", ".join(f"{k} from {o.get(k, 'given')}" for k in keys)
+
+    if cfg.fracture.after_time > cfg.run.duration:
+        e.append(f"fracture.after_time = {cfg.fracture.after_time} s is beyond run.duration = {cfg.run.duration} s "
+                 f"({where('fracture.after_time', 'run.duration')}): no fracture phase would run; "
+                 "make after_time <= duration")
+    if cfg.run.output_interval > cfg.run.duration:
+        e.append(f"run.output_interval = {cfg.run.output_interval} s exceeds run.duration = {cfg.run.duration} s: "
+                 "at most one frame would be written; choose output_interval <= duration")
+    if cfg.run.series_interval > cfg.run.output_interval:
+        e.append(f"run.series_interval = {cfg.run.series_interval} s exceeds run.output_interval = "
+                 f"{cfg.run.output_interval} s: series must be sampled at least once per frame")
+    d = cfg.particles.diameter
+    if cfg.scene.kind == "block":
+        for k in ("length", "width", "height"):
+            if getattr(cfg.scene, k) < d:
+                e.append(f"scene.{k} = {getattr(cfg.scene, k)} m is smaller than particles.diameter = {d} m: "
+                         "no particle fits")
+    if cfg.scene.kind == "grid" and not (cfg.grid.file or cfg.grid.surface_file):
+        e.append('scene.kind = "grid" needs grid.file (or grid.surface_file with grid.bed_file)')
+    if cfg.scene.kind == "grid" and not cfg.grid.file and cfg.grid.surface_file and not (cfg.grid.bed_file or cfg.grid.base_file):
+        e.append("grid.surface_file without grid.file needs grid.bed_file or grid.base_file (the ice base)")
+    if cfg.bed.kind == "grid" and cfg.scene.kind == "block":
+        e.append('bed.kind = "grid" needs a gridded bed: scene.kind = "terminus" or "grid" (use bed.kind = "flat" for a block)')
+    if cfg.scene.kind == "terminus":
+        t = cfg.terminus
+        if t.grid_spacing > d:
+            e.append(f"terminus.grid_spacing = {t.grid_spacing} m is coarser than particles.diameter = {d} m: "
+                     "the rasterised surface would be coarser than the particles")
+        u = cfg.undercut
+        if u.front_depth > 0 and u.front_height <= 0:
+            e.append("undercut.front_depth > 0 needs undercut.front_height > 0 (the notch's height above the bed)")
+        if u.front_depth >= cfg.scene.length:
+            e.append(f"undercut.front_depth = {u.front_depth} m reaches the upstream edge (scene.length = {cfg.scene.length} m)")
+        if u.front_height >= t.front_thickness and u.front_depth > 0:
+            e.append(f"undercut.front_height = {u.front_height} m cuts through the whole front "
+                     f"(terminus.front_thickness = {t.front_thickness} m)")
+        if u.plume_y and (u.plume_width <= 0 or u.plume_depth <= 0 or u.plume_height <= 0):
+            e.append("undercut.plume_y is set: plume_width, plume_depth and plume_height must all be > 0")
+        for y in u.plume_y:
+            if not (0 <= y <= cfg.scene.width):
+                e.append(f"undercut.plume_y entry {y} m lies outside the domain 0..scene.width = {cfg.scene.width} m")
+        if u.plume_height >= t.front_thickness and u.plume_y:
+            e.append(f"undercut.plume_height = {u.plume_height} m cuts through the whole front")
+        if t.groove_depth > 0 and t.groove_width > t.groove_spacing:
+            e.append(f"terminus.groove_width = {t.groove_width} m exceeds terminus.groove_spacing = {t.groove_spacing} m")
+    if cfg.boundary.fix_upstream >= _domain_length(cfg):
+        e.append(f"boundary.fix_upstream = {cfg.boundary.fix_upstream} m fixes the whole domain (length {_domain_length(cfg)} m)")
+    if cfg.damping.mode == "viscous" and cfg.damping.pair_ratio > 1.0:
+        e.append(f"damping.pair_ratio = {cfg.damping.pair_ratio} is overdamped (> 1); the seed asks for slightly underdamped pairs")
+    return e
+
+
+def _domain_length(cfg: Config) -> float:
+    return cfg.scene.length if cfg.scene.kind != "grid" else math.inf
+
+
+# --------------------------------------------------------------------------
+# TOML output
+# --------------------------------------------------------------------------
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {v!r} as TOML")
+
+
+def dump_toml(data: dict) -> str:
+    """Write a ``{section: {key: scalar or list}}`` mapping as TOML text."""
+    lines = []
+    for sec, table in data.items():
+        lines.append(f"[{sec}]")
+        for k, v in table.items():
+            lines.append(f"{k} = {_toml_value(v)}")
+        lines.append("")
+    return "\n".join(lines)

@@ -1,0 +1,191 @@
+"""Geometry -> particles and bonds (pure numpy/scipy, no YADE).
+
+:func:`build_packing` fills the configured geometry with a close-packed
+lattice of touching spheres of diameter d, removes undercut notches, finds the
+bonds (every pair at the nearest-neighbour distance, 12 in the bulk) and
+names the particle sets boundaries need. Masses come from the bulk density
+and the cell volume d^3/sqrt(2), never from the sphere volume alone.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import Config
+from .geometry import Geometry, GeometryError, build_geometry
+from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, fill_columns, find_bonds
+from .physics import particle_mass
+
+
+@dataclass
+class Packing:
+    """Particles and bonds of a scene (SI units).
+
+    Attributes
+    ----------
+    positions : (N, 3) float64, m, sphere centres.
+    diameter : float, m; every sphere has radius diameter / 2.
+    mass : float, kg, the mass of every particle (rho d^3 / sqrt 2).
+    bonds : (M, 2) int64, particle indices i < j of the beam bonds.
+    length0 : (M,) float64, m, initial bond lengths.
+    sets : dict name -> (N,) bool: ``fixed``, ``margin``, ``bed_layer``.
+    geometry : the :class:`Geometry` it was built from.
+    lattice : "hcp" | "fcc".
+    timings : dict of build times (s).
+    """
+
+    positions: np.ndarray
+    diameter: float
+    mass: float
+    bonds: np.ndarray
+    length0: np.ndarray
+    sets: dict
+    geometry: Geometry
+    lattice: str
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def n_particles(self) -> int:
+        return len(self.positions)
+
+    @property
+    def n_bonds(self) -> int:
+        return len(self.bonds)
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * self.diameter
+
+    @property
+    def layer_spacing(self) -> float:
+        return LAYER_SPACING[self.lattice] * self.diameter
+
+    @property
+    def total_mass(self) -> float:
+        return self.mass * self.n_particles
+
+    def coordination(self) -> np.ndarray:
+        """Number of bonds of every particle."""
+        return np.bincount(self.bonds.ravel(), minlength=self.n_particles)
+
+    def layers_through_thickness(self) -> int:
+        """Largest number of particles stacked in one column (layers)."""
+        if self.n_particles == 0:
+            return 0
+        key = np.round(self.positions[:, :2] / (1e-3 * self.diameter)).astype(np.int64)
+        _, counts = np.unique(key, axis=0, return_counts=True)
+        return int(counts.max())
+
+
+def fill_geometry(geom: Geometry, d: float, lattice: str) -> np.ndarray:
+    """Lattice centres inside the geometry: base + R <= z < surface, spheres inside the xy window.
+
+    Columns thinner than one diameter hold no particle (HiDEM keeps particles
+    where the local thickness exceeds the particle size). Notch volumes are
+    removed afterwards.
+    """
+    R = 0.5 * d
+    x0, x1 = geom.x_range
+    y0, y1 = geom.y_range
+    if x1 - x0 < d or y1 - y0 < d:
+        raise GeometryError(f"{geom.source}: the domain ({x1 - x0:g} m x {y1 - y0:g} m) is smaller than one "
+                            f"particle diameter ({d} m)")
+    z0 = float(np.min(np.where(geom.mask, geom.base, np.inf))) + R
+
+    def column_range(xy):
+        b = geom.sample("base", xy[:, 0], xy[:, 1])
+        s = geom.sample("surface", xy[:, 0], xy[:, 1])
+        ok = (s - b >= d - 1e-9) & _mask_at(geom, xy)
+        return b + R, s, ok
+
+    pts = fill_columns(lattice, d, x0 + R, x1 - R, y0 + R, y1 - R, z0, column_range)
+    if geom.notches and len(pts):
+        cut = np.zeros(len(pts), dtype=bool)
+        for notch in geom.notches:
+            cut |= notch.contains(pts)
+        pts = pts[~cut]
+    return pts
+
+
+def _mask_at(geom: Geometry, xy: np.ndarray) -> np.ndarray:
+    """Nearest-node ice mask at xy (a column exists where the nearest node has ice)."""
+    if geom.mask.all():
+        return np.ones(len(xy), dtype=bool)
+    dx = geom.x[1] - geom.x[0]
+    dy = geom.y[1] - geom.y[0]
+    i = np.clip(np.rint((xy[:, 0] - geom.x[0]) / dx).astype(np.int64), 0, len(geom.x) - 1)
+    j = np.clip(np.rint((xy[:, 1] - geom.y[0]) / dy).astype(np.int64), 0, len(geom.y) - 1)
+    return geom.mask[j, i]
+
+
+def particle_sets(pos: np.ndarray, geom: Geometry, d: float, lattice: str, fix_upstream: float) -> dict:
+    """Named boolean sets: ``fixed`` (x < x_min + fix_upstream), ``margin``
+    (within one diameter of the domain's y edges), ``bed_layer`` (bottom within
+    half a layer of the bed)."""
+    if len(pos) == 0:
+        z = np.zeros(0, dtype=bool)
+        return dict(fixed=z, margin=z, bed_layer=z)
+    x0, _ = geom.x_range
+    y0, y1 = geom.y_range
+    fixed = pos[:, 0] < x0 + fix_upstream
+    margin = (pos[:, 1] < y0 + d) | (pos[:, 1] > y1 - d)
+    bed = geom.sample("bed", pos[:, 0], pos[:, 1])
+    h = LAYER_SPACING[lattice] * d
+    bed_layer = (pos[:, 2] - 0.5 * d - bed) < 0.5 * h
+    return dict(fixed=fixed, margin=margin, bed_layer=bed_layer)
+
+
+def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
+    """Build particles and bonds for a validated configuration.
+
+    Raises :class:`GeometryError` for geometries that give no or too few
+    particles (``particles.min_layers`` through the thickest column).
+    """
+    t0 = time.perf_counter()
+    geom = geometry if geometry is not None else build_geometry(cfg)
+    t1 = time.perf_counter()
+    d = cfg.particles.diameter
+    lattice = cfg.particles.lattice
+    pos = fill_geometry(geom, d, lattice)
+    t2 = time.perf_counter()
+    if len(pos) == 0:
+        raise GeometryError(f"{geom.source}: no particle fits the ice (thickness below particles.diameter = {d} m "
+                            "everywhere, or everything is cut away): no ice at all")
+    h = LAYER_SPACING[lattice] * d
+    max_layers = int(math.floor((float(geom.thickness.max()) - d) / h)) + 1
+    if max_layers < cfg.particles.min_layers:
+        raise GeometryError(
+            f"particles.diameter = {d} m is too coarse for the geometry: the thickest ice "
+            f"({float(geom.thickness.max()):.3g} m) holds only {max_layers} particle layers, fewer than "
+            f"particles.min_layers = {cfg.particles.min_layers}; use particles.diameter <= "
+            f"{_diameter_for_layers(float(geom.thickness.max()), cfg.particles.min_layers, lattice):.3g} m")
+    bonds = find_bonds(pos, d)
+    t3 = time.perf_counter()
+    dv = pos[bonds[:, 1]] - pos[bonds[:, 0]]
+    length0 = np.sqrt(np.einsum("ij,ij->i", dv, dv))
+    sets = particle_sets(pos, geom, d, lattice, cfg.boundary.fix_upstream)
+    mass = particle_mass(cfg.ice.density, d)
+    t4 = time.perf_counter()
+    return Packing(pos, d, mass, bonds, length0, sets, geom, lattice,
+                   timings=dict(geometry=t1 - t0, lattice=t2 - t1, bonds=t3 - t2, sets=t4 - t3, total=t4 - t0))
+
+
+def _diameter_for_layers(thickness: float, layers: int, lattice: str) -> float:
+    """Largest d that stacks ``layers`` layers in ``thickness``: d + (layers-1) h <= thickness."""
+    return thickness / (1.0 + (layers - 1) * LAYER_SPACING[lattice])
+
+
+def ice_volume(geom: Geometry) -> float:
+    """Ice volume of the geometry minus its notches (m^3), trapezoidal on the grid."""
+    from numpy import trapz
+
+    thick = np.where(geom.mask, np.maximum(geom.surface - geom.base, 0.0), 0.0)
+    vol = trapz(trapz(thick, geom.x, axis=1), geom.y)
+    W = geom.y[-1] - geom.y[0]
+    return float(vol - sum(n.volume(W) for n in geom.notches))
+
+
+__all__ = ["Packing", "build_packing", "fill_geometry", "particle_sets", "ice_volume", "CELL_VOLUME_FACTOR"]

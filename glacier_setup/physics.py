@@ -1,0 +1,365 @@
+"""The model's physics as plain numpy: beams, calibration, drag, buoyancy, breakage.
+
+Everything here is independent of YADE so that it can be unit-tested in
+milliseconds; ``yade_scripts`` turns these numbers into YADE objects.
+SI units throughout. Sources: seed = van Dongen et al. (2020) supplement
+(eqs. S1-S3, Table S1); HiDEM = the public Fortran code; physics reference =
+``shared/docs/physics_reference.md``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, neighbour_vectors
+
+# --------------------------------------------------------------------------
+# Calibration of the beam stiffness (the one number the simulator cannot guess)
+# --------------------------------------------------------------------------
+#: Ratio between the lattice's Young's modulus along x measured in YADE and
+#: the affine (Cauchy-Born) estimate computed by :func:`affine_moduli`, per
+#: lattice. Measured by ``python -m yade_scripts.experiments calibration``
+#: (periodic cell, uniaxial stress from the 3x3 normal block of the measured
+#: stiffness, d = 1 m, beam_width 0.6236): see docs/validation.md. The test
+#: ``tests/test_validation_elastic.py::test_calibrated_young_modulus`` fails if
+#: the measured modulus drifts more than 2 % from ``ice.young``.
+MEASURED_CORRECTION = {"hcp": 1.0, "fcc": 1.0}
+
+
+@dataclass(frozen=True)
+class BeamStiffness:
+    """Stiffness of one Euler-Bernoulli beam bond between touching spheres.
+
+    Attributes (SI): ``kn`` axial (N/m), ``ks`` transverse (N/m), ``kr``
+    bending (N m/rad), ``ktw`` torsion (N m/rad), ``length`` L = d (m),
+    ``beam_modulus`` E_b (Pa) of the beam material.
+    """
+
+    kn: float
+    ks: float
+    kr: float
+    ktw: float
+    length: float
+    beam_modulus: float
+
+    @property
+    def shear_ratio(self) -> float:
+        """ks / kn = 12 I / (A L^2) (1)."""
+        return self.ks / self.kn
+
+
+def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: str) -> BeamStiffness:
+    """Beam bond stiffness calibrated so that the lattice has modulus ``young``.
+
+    The beam has length L = d and a square section of side W = beam_width * d
+    (HiDEM: W = 0.7 s, L = 1.1225 s, i.e. beam_width = 0.6236). Euler-Bernoulli
+    12-DOF frame element (HiDEM; physics reference section 2)::
+
+        kn  = E_b A / L,  A = W^2
+        ks  = 12 E_b I / L^3 = kn (W/L)^2,  I = W^4 / 12
+        kr  = E_b I / L          (YADE's bending spring; with the shear spring it
+                                  reproduces 4EI/L and 2EI/L end moments)
+        ktw = G J / L,  G = E_b / 2,  J = W^4 / 6   (HiDEM's torsion)
+
+    E_b follows from the calibration: the lattice modulus along x is
+    E_x = c(lattice, ks/kn) kn / d, with c the affine coefficient times
+    :data:`MEASURED_CORRECTION`, so kn = young d / c.
+
+    Parameters
+    ----------
+    young : float
+        Target lattice Young's modulus E (Pa), ``ice.young``.
+    diameter : float
+        Particle diameter d (m).
+    beam_width : float
+        W / L (1).
+    lattice : {"hcp", "fcc"}
+    """
+    L = diameter
+    shear_ratio = beam_width ** 2
+    coef = lattice_modulus_coefficient(lattice, shear_ratio)
+    kn = young * diameter / coef
+    W = beam_width * L
+    A = W * W
+    Eb = kn * L / A
+    I = W ** 4 / 12.0
+    J = W ** 4 / 6.0
+    ks = 12.0 * Eb * I / L ** 3
+    kr = Eb * I / L
+    ktw = 0.5 * Eb * J / L
+    return BeamStiffness(kn=kn, ks=ks, kr=kr, ktw=ktw, length=L, beam_modulus=Eb)
+
+
+def affine_stiffness(lattice: str, kn: float, ks: float, diameter: float) -> np.ndarray:
+    """Affine (Cauchy-Born) 6x6 Voigt stiffness of a bonded close-packed lattice (Pa).
+
+    For bonds of length d along unit vectors n with normal and shear springs,
+    the energy density under a uniform strain eps is
+    W = 1/(2V) sum_b [ks |d eps n|^2 + (kn - ks)(d n.eps.n)^2], summing each
+    bond once per particle and V = d^3/sqrt(2) the cell volume, hence
+    C_ijkl = d^2/V sum_b [(kn-ks) n_i n_j n_k n_l + ks sym(delta_ik n_j n_l)]
+    (physics reference section 3.2). Rotations play no part in a uniform strain.
+    """
+    V = CELL_VOLUME_FACTOR * diameter ** 3
+    C4 = np.zeros((3, 3, 3, 3))
+    vecs = neighbour_vectors(lattice)
+    # average over the sublattices (HCP has two with mirrored neighbour sets); half of each shell
+    for nb in vecs:
+        for n in nb:
+            C4 += 0.5 / len(vecs) * ((kn - ks) * np.einsum("i,j,k,l->ijkl", n, n, n, n)
+                                     + ks * np.einsum("ik,j,l->ijkl", np.eye(3), n, n))
+    C4 = 0.5 * (C4 + C4.transpose(1, 0, 2, 3))
+    C4 = 0.5 * (C4 + C4.transpose(0, 1, 3, 2))
+    C4 *= diameter ** 2 / V
+    voigt = [(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)]
+    C = np.empty((6, 6))
+    for a, (i, j) in enumerate(voigt):
+        for b, (k, l) in enumerate(voigt):
+            C[a, b] = C4[i, j, k, l]
+    return C
+
+
+def moduli_from_normal_block(C3: np.ndarray) -> dict:
+    """Uniaxial-stress moduli from the 3x3 normal block of a stiffness matrix.
+
+    S = inv(C3); E_i = 1/S_ii; nu_ij = -S_ij/S_ii (lateral strain j under
+    stress along i). Valid for orthotropic media whose normal and shear parts
+    decouple (HCP with layers in xy; FCC with cube axes along x, y, z).
+    """
+    S = np.linalg.inv(np.asarray(C3, dtype=float))
+    return dict(E_x=1 / S[0, 0], E_y=1 / S[1, 1], E_z=1 / S[2, 2],
+                nu_xy=-S[0, 1] / S[0, 0], nu_xz=-S[0, 2] / S[0, 0], nu_zx=-S[2, 0] / S[2, 2])
+
+
+def affine_moduli(lattice: str, shear_ratio: float) -> dict:
+    """Affine uniaxial moduli in units of kn/d and Poisson's ratios (1)."""
+    C = affine_stiffness(lattice, 1.0, shear_ratio, 1.0)
+    return moduli_from_normal_block(C[:3, :3])
+
+
+def lattice_modulus_coefficient(lattice: str, shear_ratio: float) -> float:
+    """c = E_x / (kn / d) of the lattice: affine estimate x measured correction."""
+    if lattice not in MEASURED_CORRECTION:
+        raise ValueError(f"unknown lattice {lattice!r}")
+    return affine_moduli(lattice, shear_ratio)["E_x"] * MEASURED_CORRECTION[lattice]
+
+
+# --------------------------------------------------------------------------
+# Particles
+# --------------------------------------------------------------------------
+
+def particle_mass(density: float, diameter: float) -> float:
+    """m = rho V_cell = rho d^3 / sqrt(2) (kg): bulk density times the cell volume.
+
+    Never from the sphere volume alone (the solid fraction is 0.7405): the
+    physics reference, section 1.
+    """
+    return density * CELL_VOLUME_FACTOR * diameter ** 3
+
+
+def sphere_inertia(mass: float, diameter: float) -> float:
+    """I = 2/5 m R^2 (kg m^2), the moment of inertia YADE gives a sphere."""
+    return 0.4 * mass * (diameter / 2) ** 2
+
+
+def critical_time_step(stiff: BeamStiffness, mass: float, diameter: float, lattice: str) -> float:
+    """Estimated critical step sqrt(m/K) of a bulk particle (s), YADE's convention.
+
+    K is the largest diagonal stiffness of one particle over its 12 bonds:
+    translational K_t,i = sum_b [kn n_i^2 + ks (1 - n_i^2)], rotational
+    K_r,i = sum_b [(kr + ks R^2)(1 - n_i^2) + ktw n_i^2] against I = 2/5 m R^2
+    (as GlobalStiffnessTimeStepper counts them). The explicit scheme is stable
+    up to about sqrt(2) times this value; the seed's rule of thumb
+    (section 1.3) gives ~1e-4 s per metre of particle radius.
+    """
+    R = diameter / 2
+    best = math.inf
+    for nb in neighbour_vectors(lattice):
+        n2 = nb ** 2
+        kt = (stiff.kn * n2 + stiff.ks * (1 - n2)).sum(axis=0)
+        kr = ((stiff.kr + stiff.ks * R * R) * (1 - n2) + stiff.ktw * n2).sum(axis=0)
+        I = sphere_inertia(mass, diameter)
+        best = min(best, float(np.sqrt(mass / kt.max())), float(np.sqrt(I / kr.max())))
+    return best
+
+
+def pair_damping_coefficient(ratio: float, kn: float, mass: float) -> float:
+    """C' = 2 ratio sqrt(kn m / 2) (kg/s): a fraction of a bonded pair's critical damping.
+
+    A pair of masses m joined by a spring kn has reduced mass m/2 and critical
+    damping 2 sqrt(kn m/2). HiDEM uses C' = 1e4 s^3 (s in m), i.e. a ratio of
+    about 0.011 s (0.03-0.05 at the seed's 2.5-4 m particles).
+    """
+    return 2.0 * ratio * math.sqrt(kn * mass / 2.0)
+
+
+def pair_rotational_damping(ratio: float, kr: float, inertia: float) -> float:
+    """C'_rot = 2 ratio sqrt(kr I / 2) (N m s/rad), the rotational counterpart."""
+    return 2.0 * ratio * math.sqrt(kr * inertia / 2.0)
+
+
+# --------------------------------------------------------------------------
+# Hertz contact
+# --------------------------------------------------------------------------
+
+def hertz_force(delta, young: float, poisson: float, radius1: float, radius2: float = math.inf,
+                young2: float | None = None, poisson2: float | None = None):
+    """Hertz normal force F = 4/3 E* sqrt(R*) delta^1.5 (N).
+
+    1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2, 1/R* = 1/R1 + 1/R2 (R2 = inf: a
+    plane). This is the law of YADE's Ip2_FrictMat_FrictMat_MindlinPhys.
+    """
+    E2 = young if young2 is None else young2
+    n2 = poisson if poisson2 is None else poisson2
+    Es = 1.0 / ((1 - poisson ** 2) / young + (1 - n2 ** 2) / E2)
+    Rs = 1.0 / (1.0 / radius1 + (0.0 if math.isinf(radius2) else 1.0 / radius2))
+    d = np.maximum(np.asarray(delta, dtype=float), 0.0)
+    return 4.0 / 3.0 * Es * np.sqrt(Rs) * d ** 1.5
+
+
+# --------------------------------------------------------------------------
+# Gravity, buoyancy and drag (seed eq. S1, section 1.2)
+# --------------------------------------------------------------------------
+
+def submerged_fraction(z, sea_level: float, layer_spacing: float):
+    """Fraction of a particle's cell below sea level (1).
+
+    Each particle stands for a horizontal slab of height h (the layer
+    spacing) centred on it; the fraction is clip((sea - (z - h/2)) / h, 0, 1).
+    This linear smoothing over one layer makes the summed buoyancy of a
+    column exactly proportional to its submerged depth (HiDEM uses a step at
+    the centre instead).
+    """
+    return np.clip((sea_level - (np.asarray(z, dtype=float) - 0.5 * layer_spacing)) / layer_spacing, 0.0, 1.0)
+
+
+def buoyancy_force(fraction, mass: float, g: float, rho_ice: float, rho_water: float):
+    """Upward buoyancy F_b = f m g rho_w / rho_i (N) added to gravity -m g.
+
+    Fully submerged (f = 1) the net vertical force is (rho_w - rho_i) g V with
+    V = m / rho_i, the cell volume: seed eq. S1, F_b = (rho_i - rho_w) g V.
+    """
+    return np.asarray(fraction) * mass * g * rho_water / rho_ice
+
+
+@dataclass(frozen=True)
+class DragProfile:
+    """Position-zoned linear drag C (kg/s) on absolute velocity (seed section 1.2).
+
+    Coefficients per particle are the per-m^2 values times d^2. Zones: air
+    above sea level, water below, a linear transition of ``waterline_width``
+    centred on sea level; within ``bed_zone`` of the bed (vertical distance
+    of the centre) the bed value friction_scale * friction(x, y) * d^2, then a
+    linear transition over ``bed_transition`` to the air/water value.
+    Lengths in m (already multiplied by d).
+    """
+
+    air: float
+    water: float
+    sea_level: float
+    waterline_width: float
+    bed_zone: float
+    bed_transition: float
+    water_enabled: bool = True
+    has_bed: bool = True
+
+    def fractions(self, z, bed_z):
+        """(s_w, s_b): water fraction of the ambient value and bed weight (1)."""
+        z = np.asarray(z, dtype=float)
+        if self.water_enabled:
+            s_w = np.clip((self.sea_level + 0.5 * self.waterline_width - z) / self.waterline_width, 0.0, 1.0)
+        else:
+            s_w = np.zeros_like(z)
+        if self.has_bed:
+            dist = z - np.asarray(bed_z, dtype=float)
+            s_b = np.clip((self.bed_zone + self.bed_transition - dist) / self.bed_transition, 0.0, 1.0)
+        else:
+            s_b = np.zeros_like(z)
+        return s_w, s_b
+
+    def coefficient(self, z, bed_z, bed_coefficient):
+        """Exact C = C_amb + s_b (C_bed - C_amb), C_amb = C_air + s_w (C_water - C_air)."""
+        s_w, s_b = self.fractions(z, bed_z)
+        amb = self.air + s_w * (self.water - self.air)
+        return amb + s_b * (np.asarray(bed_coefficient, dtype=float) - amb)
+
+    def quantized(self, z, bed_z, bed_coefficient, levels: int):
+        """C with s_w, s_b rounded to multiples of 1/levels and C_bed to a log ladder.
+
+        Rounding the two weights costs at most 1/(2 levels) of the local jump
+        each; the bed value is rounded to the ladder (1 + 1/levels)^k (relative
+        error <= 1/(2 levels)). With the default 20 levels the error is <= 2.5 %
+        of the jump, within the 5 % the issue allows.
+        """
+        s_w, s_b = self.fractions(z, bed_z)
+        s_w = np.rint(s_w * levels) / levels
+        s_b = np.rint(s_b * levels) / levels
+        cb = np.asarray(bed_coefficient, dtype=float)
+        ratio = 1.0 + 1.0 / levels
+        with np.errstate(divide="ignore"):
+            k = np.rint(np.log(np.maximum(cb, 1e-300)) / math.log(ratio))
+        cbq = np.where(cb > 0, ratio ** k, 0.0)
+        amb = self.air + s_w * (self.water - self.air)
+        return amb + s_b * (cbq - amb)
+
+
+# --------------------------------------------------------------------------
+# Breakage (seed eq. S2)
+# --------------------------------------------------------------------------
+
+def bond_strain(pos: np.ndarray, pairs: np.ndarray, length0: np.ndarray) -> np.ndarray:
+    """Axial strain eps = (|x_j - x_i| - L0) / L0 of every bond (1), positive in tension."""
+    d = pos[pairs[:, 1]] - pos[pairs[:, 0]]
+    return np.sqrt(np.einsum("ij,ij->i", d, d)) / length0 - 1.0
+
+
+def quat_conj_mul(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
+    """conj(qa) * qb for arrays of unit quaternions (w, x, y, z)."""
+    wa, va = qa[:, 0], -qa[:, 1:]
+    wb, vb = qb[:, 0], qb[:, 1:]
+    w = wa * wb - np.einsum("ij,ij->i", va, vb)
+    v = wa[:, None] * vb + wb[:, None] * va + np.cross(va, vb)
+    return np.column_stack([w, v])
+
+
+def rotation_vectors(q: np.ndarray) -> np.ndarray:
+    """Rotation vectors theta = angle * axis (rad) of unit quaternions (w, x, y, z)."""
+    w = np.clip(q[:, 0], -1.0, 1.0)
+    v = q[:, 1:]
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    sign = np.where(w < 0, -1.0, 1.0)
+    angle = 2.0 * np.arctan2(s, np.abs(w))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 2.0) * sign
+    return v * factor[:, None]
+
+
+def relative_rotation(q: np.ndarray, pairs: np.ndarray, measure: str = "angle") -> np.ndarray:
+    """|theta_i - theta_j| of every bond (rad), rotations since bonding.
+
+    ``angle``: angle of the relative rotation conj(q_i) q_j (frame-invariant;
+    equals |theta_i - theta_j| for small rotations). ``max_component``: the
+    largest component of the difference of the two rotation vectors in the
+    global frame (HiDEM develop-anna's MAXV). Particles start unrotated.
+    """
+    qi = q[pairs[:, 0]]
+    qj = q[pairs[:, 1]]
+    if measure == "angle":
+        rel = quat_conj_mul(qi, qj)
+        s = np.sqrt(np.einsum("ij,ij->i", rel[:, 1:], rel[:, 1:]))
+        return 2.0 * np.arctan2(s, np.abs(rel[:, 0]))
+    if measure == "max_component":
+        return np.max(np.abs(rotation_vectors(qi) - rotation_vectors(qj)), axis=1)
+    raise ValueError(f"unknown rotation measure {measure!r}")
+
+
+def breakage_load(strain: np.ndarray, rotation: np.ndarray, bending_weight: float) -> np.ndarray:
+    """HiDEM's bond load eps + w |theta_i - theta_j| (1), seed eq. S2."""
+    return strain + bending_weight * rotation
+
+
+def layer_spacing(lattice: str, diameter: float) -> float:
+    """Vertical distance between particle layers (m): sqrt(2/3) d (hcp), d/sqrt(2) (fcc)."""
+    return LAYER_SPACING[lattice] * diameter

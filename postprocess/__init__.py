@@ -1,0 +1,4 @@
+"""Run folders (the results contract), figures, VTK export and summaries.
+
+Reads only run folders; never imports YADE.
+"""

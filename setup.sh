@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Install everything the project needs on Debian 12 (idempotent; `make setup` runs it).
+#  1. Debian packages: YADE and the Python stack it is built against.
+#  2. A virtual environment .venv on /usr/bin/python3 that sees those packages.
+#  3. The project (editable) with pinned pure-Python dependencies; Debian's
+#     numpy/scipy/h5py/matplotlib are pinned to their installed versions.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+DEB_PACKAGES=(yade python3-h5py python3-vtk9 python3-venv python3-pip python3-matplotlib python3-scipy)
+PYVISTA_VERSION=0.45.3   # the last pyvista that works with Debian's VTK 9.1
+VENV=.venv
+
+log() { printf '[setup] %s\n' "$*"; }
+
+missing=()
+for p in "${DEB_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { log "need root (or sudo) to install: ${missing[*]}"; exit 1; }
+    SUDO=sudo
+  fi
+  # refresh package lists when they are missing or older than a day
+  stamp=$(ls -t /var/lib/apt/lists/*_Packages* 2>/dev/null | head -n 1 || true)
+  if [ -z "$stamp" ] || [ -n "$(find "$stamp" -mmin +1440 2>/dev/null)" ]; then
+    log "apt-get update"
+    $SUDO apt-get update -q
+  fi
+  log "installing Debian packages: ${missing[*]}"
+  if ! DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"; then
+    log "install failed; refreshing package lists and retrying"
+    $SUDO apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
+  fi
+fi
+
+if [ ! -x "$VENV/bin/python" ] || [ "$(readlink -f "$VENV/bin/python")" != "$(readlink -f /usr/bin/python3)" ]; then
+  log "creating $VENV on /usr/bin/python3 (with system site packages)"
+  rm -rf "$VENV"
+  /usr/bin/python3 -m venv --system-site-packages "$VENV"
+fi
+
+# pin Debian's scientific stack to the versions installed (pip must never replace them)
+"$VENV/bin/python" - > "$VENV/constraints.txt" <<'PY'
+import importlib.metadata as md
+for name in ("numpy", "scipy", "h5py", "matplotlib", "pillow"):
+    try:
+        print(f"{name}=={md.version(name)}")
+    except md.PackageNotFoundError:
+        pass
+PY
+log "installing the project and its pinned dependencies into $VENV"
+PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/bin/pip" install -q -c "$VENV/constraints.txt" -e ".[test]"
+PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/bin/pip" install -q -c "$VENV/constraints.txt" --no-deps "pyvista==$PYVISTA_VERSION"
+
+log "checking the installation"
+"$VENV/bin/python" - <<'PY'
+import sys
+sys.path.insert(0, "/usr/lib/x86_64-linux-gnu/yade-double/py")
+import numpy, scipy, h5py, pyvista, tqdm, dask, distributed  # noqa: F401
+import yade  # noqa: F401  (Debian's YADE on this interpreter)
+import glacier_setup, yade_scripts, postprocess  # noqa: F401
+print(f"[setup] ok: python {sys.version.split()[0]}, numpy {numpy.__version__}, yade {yade.config.version}, "
+      f"pyvista {pyvista.__version__}")
+PY
