@@ -55,14 +55,20 @@ PY
 log "installing the project and its pinned dependencies into $VENV"
 PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/bin/pip" install -q -c "$VENV/constraints.txt" -e ".[test]"
 PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/bin/pip" install -q -c "$VENV/constraints.txt" --no-deps "pyvista==$PYVISTA_VERSION"
+# Debian's h5py (python3-h5py) must be the one in use, not a wheel with its own HDF5
+if [ -d "$VENV/lib/python3.11/site-packages/h5py" ]; then
+  log "removing a pip-installed h5py from $VENV (Debian's python3-h5py is used)"
+  PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/bin/pip" uninstall -q -y h5py
+fi
 
 log "checking the installation"
 "$VENV/bin/python" - <<'PY'
 import sys
 sys.path.insert(0, "/usr/lib/x86_64-linux-gnu/yade-double/py")
 import numpy, scipy, h5py, pyvista, tqdm, dask, distributed  # noqa: F401
+assert h5py.__file__.startswith("/usr/lib/python3/"), f"h5py is not Debian's: {h5py.__file__}"
 import yade  # noqa: F401  (Debian's YADE on this interpreter)
 import glacier_setup, yade_scripts, postprocess  # noqa: F401
 print(f"[setup] ok: python {sys.version.split()[0]}, numpy {numpy.__version__}, yade {yade.config.version}, "
-      f"pyvista {pyvista.__version__}")
+      f"h5py {h5py.__version__}, pyvista {pyvista.__version__}")
 PY

@@ -144,7 +144,6 @@ class ContactCfg:
     friction_angle: float = num("deg", ge=0, lt=90)
     restitution: float = num("1", gt=0, le=1)
     bed_young: float = num("Pa", gt=0)
-    bed_friction_angle: float = num("deg", ge=0, lt=90)
 
 
 @dataclass(frozen=True)

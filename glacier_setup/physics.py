@@ -165,24 +165,32 @@ def sphere_inertia(mass: float, diameter: float) -> float:
 
 
 def critical_time_step(stiff: BeamStiffness, mass: float, diameter: float, lattice: str) -> float:
-    """Estimated critical step sqrt(m/K) of a bulk particle (s), YADE's convention.
+    """Critical time step of a bulk particle (s), YADE's convention plus the moment springs.
 
-    K is the largest diagonal stiffness of one particle over its 12 bonds:
-    translational K_t,i = sum_b [kn n_i^2 + ks (1 - n_i^2)], rotational
-    K_r,i = sum_b [(kr + ks R^2)(1 - n_i^2) + ktw n_i^2] against I = 2/5 m R^2
-    (as GlobalStiffnessTimeStepper counts them). The explicit scheme is stable
-    up to about sqrt(2) times this value; the seed's rule of thumb
-    (section 1.3) gives ~1e-4 s per metre of particle radius.
+    GlobalStiffnessTimeStepper (YADE) takes dt_c = sqrt(2) min(sqrt(m/K_t), sqrt(I/K_r))
+    with the diagonal stiffness of one particle summed over its contacts:
+    K_t,i = sum_b [kn n_i^2 + ks (1 - n_i^2)] and K_r,i = sum_b ks R^2 (1 - n_i^2).
+    YADE's own stepper leaves out the bending and torsion springs of the
+    cohesive moment law; here they are added,
+    K_r,i = sum_b [(ks R^2 + kr)(1 - n_i^2) + ktw n_i^2], against I = 2/5 m R^2.
+    The bulk particle (12 bonds) has the largest stiffness, so this is the
+    minimum over the lattice. The seed's rule of thumb (section 1.3) gives
+    ~1e-4 s for 1 m radius, a few times below this value.
     """
     R = diameter / 2
+    inertia = sphere_inertia(mass, diameter)
     best = math.inf
     for nb in neighbour_vectors(lattice):
         n2 = nb ** 2
         kt = (stiff.kn * n2 + stiff.ks * (1 - n2)).sum(axis=0)
         kr = ((stiff.kr + stiff.ks * R * R) * (1 - n2) + stiff.ktw * n2).sum(axis=0)
-        I = sphere_inertia(mass, diameter)
-        best = min(best, float(np.sqrt(mass / kt.max())), float(np.sqrt(I / kr.max())))
-    return best
+        best = min(best, float(np.sqrt(mass / kt.max())), float(np.sqrt(inertia / kr.max())))
+    return math.sqrt(2.0) * best
+
+
+def drag_time_step_limit(mass: float, max_coefficient: float) -> float:
+    """Largest step (s) for explicit linear drag: C dt / m <= 1 (no overshoot, stable)."""
+    return math.inf if max_coefficient <= 0 else mass / max_coefficient
 
 
 def pair_damping_coefficient(ratio: float, kn: float, mass: float) -> float:

@@ -1,0 +1,72 @@
+"""Study metrics computed from run-folder data (numpy only).
+
+The seed's outputs: kinetic energy (eq. S3), crevasse maps (bonds above sea
+level with strain > 0.01, Figs. S2/S4), broken-bond percentage, surface
+velocity over the last second (Fig. S3).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+SECONDS_PER_DAY = 86400.0
+
+
+def crevasse_bonds(position: np.ndarray, pairs: np.ndarray, strain: np.ndarray, sea_level: float,
+                   threshold: float = 0.01, water: bool = True) -> np.ndarray:
+    """Indices of bonds above sea level whose strain exceeds ``threshold`` (seed Fig. S2).
+
+    A bond is above sea level when both of its particles are (with no water,
+    every bond counts).
+    """
+    z = position[:, 2]
+    above = (z[pairs[:, 0]] > sea_level) & (z[pairs[:, 1]] > sea_level) if water else np.ones(len(pairs), bool)
+    return np.flatnonzero(above & (strain > threshold))
+
+
+def surface_particles(position0: np.ndarray, diameter: float) -> np.ndarray:
+    """Index of the topmost particle of every lattice column (initial positions)."""
+    key = np.round(position0[:, :2] / (1e-3 * diameter)).astype(np.int64)
+    order = np.lexsort((position0[:, 2], key[:, 1], key[:, 0]))
+    k = key[order]
+    last = np.ones(len(order), dtype=bool)
+    last[:-1] = np.any(k[1:] != k[:-1], axis=1)
+    return order[last]
+
+
+def window_velocity(pos_a: np.ndarray, pos_b: np.ndarray, t_a: float, t_b: float) -> np.ndarray:
+    """Mean velocity (m/s) between two frames: (x_b - x_a) / (t_b - t_a)."""
+    if t_b <= t_a:
+        raise ValueError(f"velocity window needs t_b > t_a (got {t_a} .. {t_b})")
+    return (pos_b - pos_a) / (t_b - t_a)
+
+
+def kinetic_energy_drop(time: np.ndarray, ke: np.ndarray, t_fracture: float) -> float:
+    """Peak kinetic energy before ``t_fracture`` divided by its value at ``t_fracture`` (1).
+
+    The seed asks for a drop of more than an order of magnitude (Fig. S1).
+    """
+    before = time <= t_fracture + 1e-12
+    if not before.any():
+        return float("nan")
+    peak = float(np.max(ke[before]))
+    at = float(np.interp(t_fracture, time, ke))
+    return peak / at if at > 0 else float("inf")
+
+
+def furthest_upstream_crevasse(position: np.ndarray, pairs: np.ndarray, bonds: np.ndarray,
+                               front_x: float) -> float:
+    """Along-flow distance (m) from the front to the furthest-upstream open crevasse bond (NaN: none)."""
+    if len(bonds) == 0 or not np.isfinite(front_x):
+        return float("nan")
+    xm = 0.5 * (position[pairs[bonds, 0], 0] + position[pairs[bonds, 1], 0])
+    return float(front_x - xm.min())
+
+
+def crevasse_overlap(a: np.ndarray, b: np.ndarray, n_bonds: int) -> float:
+    """Jaccard overlap |A & B| / |A | B| of two crevasse bond sets (1; 1.0 when both are empty)."""
+    ma = np.zeros(n_bonds, bool)
+    mb = np.zeros(n_bonds, bool)
+    ma[a] = True
+    mb[b] = True
+    union = np.sum(ma | mb)
+    return 1.0 if union == 0 else float(np.sum(ma & mb) / union)

@@ -1,0 +1,258 @@
+"""``hidem post``: figures, ParaView files and summary.json from a run folder.
+
+Reads only the run folder (``run.h5``, ``manifest.json``), so it can be
+re-run at any time; writes into ``DIR/post/``:
+
+* ``energy.png``: kinetic energy (log axis) against time, fracture onset
+  marked, broken bonds on a second axis (seed Fig. S1);
+* ``crevasse_map.png``: plan view of bonds above sea level with strain above
+  the threshold (default 0.01), coloured by strain; the percentage of broken
+  bonds in the whole domain in the title (seed Figs. S2/S4);
+* ``velocity_map.png``: surface velocity over the last second (m/day, seed Fig. S3);
+* ``vtk/``: particles and bonds per frame plus ``run.pvd`` (ParaView);
+* ``summary.json``: the numbers the study tables use.
+"""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from . import metrics as mt
+from .runfolder import RunData, atomic_write_text
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _label(run_dir: Path) -> str:
+    return run_dir.resolve().name
+
+
+# --------------------------------------------------------------------------
+# summary
+# --------------------------------------------------------------------------
+
+def summarize(rd: RunData, threshold: float = 0.01, window: float = 1.0) -> dict:
+    """Study numbers of one run (see module docstring)."""
+    a = rd.attrs
+    s = rd.series()
+    pairs = rd.pairs
+    last = rd.frame(-1)
+    sea = float(a["sea_level"])
+    water = bool(a.get("water_enabled", True))
+    strain = last["bond_strain"]
+    crev = mt.crevasse_bonds(last["position"], pairs, strain, sea, threshold, water)
+    broken = last["bond_broken"]
+    t_frac = float(a.get("fracture_after_time", np.nan))
+    m = rd.manifest
+    out = dict(
+        run=_label(rd.dir), status=str(a.get("status", m.get("status", "?"))), completed=bool(a["completed"]),
+        n_particles=int(len(rd.position0)), n_bonds=int(len(pairs)), particle_diameter=float(a["particle_diameter"]),
+        dt=float(a["dt"]), time_end=float(last["time"]),
+        broken_bonds=int(broken.sum()), broken_percent=100.0 * float(broken.mean()) if len(broken) else 0.0,
+        kinetic_energy_end=float(s["kinetic_energy"][-1]),
+        kinetic_energy_drop_by_fracture=mt.kinetic_energy_drop(s["time"], s["kinetic_energy"], t_frac),
+        crevasse_threshold=threshold, crevasse_bonds=int(len(crev)),
+        max_crevasse_strain=float(strain[crev].max()) if len(crev) else 0.0,
+        max_strain_above_sea_level=float(np.max(strain[mt.crevasse_bonds(last["position"], pairs, strain, sea,
+                                                                         -np.inf, water)], initial=0.0)),
+        furthest_upstream_crevasse_from_front=mt.furthest_upstream_crevasse(
+            last["position"], pairs, crev, float(a.get("front_x", np.nan))),
+        wall_time_s=float(m.get("wall_time_s", np.nan)), n_steps=int(m.get("n_steps", 0)),
+        setup_time_s=float(m.get("setup_time_s", np.nan)),
+    )
+    v = surface_velocity(rd, window)
+    if v is not None:
+        speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+        out.update(surface_speed_median_m_per_day=float(np.median(speed)),
+                   surface_speed_max_m_per_day=float(np.max(speed)), velocity_window=v["window"])
+    return out
+
+
+def surface_velocity(rd: RunData, window: float = 1.0):
+    """Mean velocity of the surface particles over the last ``window`` s (between frames)."""
+    times = rd.frame_times()
+    if len(times) < 2:
+        return None
+    t_end = times[-1]
+    k0 = int(np.argmin(np.abs(times - (t_end - window))))
+    if k0 == len(times) - 1:
+        k0 = len(times) - 2
+    a, b = rd.frame(k0), rd.frame(-1)
+    idx = mt.surface_particles(rd.position0, float(rd.attrs["particle_diameter"]))
+    vel = mt.window_velocity(a["position"][idx], b["position"][idx], a["time"], b["time"])
+    return dict(index=idx, velocity=vel, position=b["position"][idx], window=float(b["time"] - a["time"]),
+                t0=a["time"], t1=b["time"])
+
+
+# --------------------------------------------------------------------------
+# figures
+# --------------------------------------------------------------------------
+
+def plot_energy(runs: list[RunData], path: Path, labels=None) -> None:
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    ax2 = ax.twinx() if len(runs) == 1 else None
+    for k, rd in enumerate(runs):
+        s = rd.series()
+        lab = labels[k] if labels else _label(rd.dir)
+        ke = np.maximum(s["kinetic_energy"], 1e-30)
+        line, = ax.semilogy(s["time"], ke, lw=1.6, label=f"{lab}")
+        if ax2 is not None:
+            ax2.plot(s["time"], s["broken_bonds"], color="0.35", lw=1.0, ls="--", label="broken bonds")
+    t_frac = float(runs[0].attrs.get("fracture_after_time", np.nan))
+    if np.isfinite(t_frac):
+        ax.axvline(t_frac, color="crimson", lw=1.0, ls=":")
+        ax.text(t_frac, 0.98, " fracture on", color="crimson", transform=ax.get_xaxis_transform(), va="top")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("kinetic energy  $\\sum \\frac{1}{2} m v^2$  (J)")
+    ax.grid(True, which="both", alpha=0.3)
+    if ax2 is not None:
+        ax2.set_ylabel("broken bonds (cumulative)")
+        ax.set_title(f"Kinetic energy: {_label(runs[0].dir)}")
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, ["kinetic energy"] + l2, loc="lower left")
+    else:
+        ax.set_title("Kinetic energy")
+        ax.legend(loc="lower left", fontsize=8)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def _plan_axes(ax, rd: RunData, pos: np.ndarray):
+    a = rd.attrs
+    front = float(a.get("front_x", np.nan))
+    if np.isfinite(front):
+        ax.axvline(front, color="k", lw=1.0, ls="--")
+        ax.text(front, 1.0, " front", transform=ax.get_xaxis_transform(), va="bottom", fontsize=8)
+    ax.set_xlabel("x, along flow (m)")
+    ax.set_ylabel("y, across flow (m)")
+    ax.set_aspect("equal")
+    pad = float(a["particle_diameter"])
+    ax.set_xlim(pos[:, 0].min() - pad, pos[:, 0].max() + pad)
+    ax.set_ylim(pos[:, 1].min() - pad, pos[:, 1].max() + pad)
+
+
+def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, title=None) -> None:
+    plt = _plt()
+    from matplotlib.collections import LineCollection
+
+    a = rd.attrs
+    last = rd.frame(-1)
+    pos, strain, broken = last["position"], last["bond_strain"], last["bond_broken"]
+    pairs = rd.pairs
+    sea = float(a["sea_level"])
+    crev = mt.crevasse_bonds(pos, pairs, strain, sea, threshold, bool(a.get("water_enabled", True)))
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(8, 4.8), constrained_layout=True)
+    above = pos[:, 2] > sea if a.get("water_enabled", True) else np.ones(len(pos), bool)
+    ax.scatter(pos[above, 0], pos[above, 1], s=2, c="0.85", lw=0, zorder=1)
+    pct = 100.0 * broken.mean() if len(broken) else 0.0
+    if len(crev):
+        seg = np.stack([pos[pairs[crev, 0], :2], pos[pairs[crev, 1], :2]], axis=1)
+        vmax = max(float(np.percentile(strain[crev], 98)), threshold * 1.5)
+        lc = LineCollection(seg, array=strain[crev], cmap="plasma", linewidths=2.0, zorder=2)
+        lc.set_clim(threshold, vmax)
+        ax.add_collection(lc)
+        cb = ax.figure.colorbar(lc, ax=ax, shrink=0.8)
+        cb.set_label("bond strain (1)")
+    else:
+        ax.text(0.5, 0.5, f"no bond above sea level with strain > {threshold:g}", transform=ax.transAxes,
+                ha="center", va="center", color="0.3")
+    _plan_axes(ax, rd, pos)
+    ax.set_title(title or f"Crevasses (strain > {threshold:g}, above sea level) at t = {last['time']:.1f} s\n"
+                 f"broken bonds: {pct:.2f} % of {len(broken)}")
+    if own:
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+
+
+def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=None) -> None:
+    plt = _plt()
+    v = surface_velocity(rd, window)
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(8, 4.8), constrained_layout=True)
+    if v is None:
+        ax.text(0.5, 0.5, "needs at least two frames", transform=ax.transAxes, ha="center")
+    else:
+        speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=speed, s=12, cmap="viridis", lw=0,
+                        vmin=0, vmax=max(float(np.percentile(speed, 98)), 1e-9))
+        cb = ax.figure.colorbar(sc, ax=ax, shrink=0.8)
+        cb.set_label("horizontal surface speed (m/day)")
+        _plan_axes(ax, rd, v["position"])
+        ax.set_title(title or f"Surface velocity, mean over {v['t0']:.1f}-{v['t1']:.1f} s")
+    if own:
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+
+
+# --------------------------------------------------------------------------
+# entry points
+# --------------------------------------------------------------------------
+
+def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: bool = True) -> Path:
+    """Write DIR/post/ (figures, VTK, summary.json); returns that folder."""
+    run_dir = Path(run_dir)
+    out = run_dir / "post"
+    out.mkdir(exist_ok=True)
+    with RunData(run_dir) as rd:
+        if not rd.frame_names():
+            raise FileNotFoundError(f"{run_dir}: run.h5 has no frames yet")
+        plot_energy([rd], out / "energy.png")
+        plot_crevasses(rd, out / "crevasse_map.png", threshold)
+        plot_velocity(rd, out / "velocity_map.png", window)
+        summary = summarize(rd, threshold, window)
+        if vtk:
+            from .vtk import write_vtk
+
+            write_vtk(rd, out / "vtk")
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2))
+    return out
+
+
+def compare_runs(run_dirs: list[Path], out: Path, labels=None, threshold: float = 0.01, window: float = 1.0) -> Path:
+    """Energy curves on one plot, crevasse and velocity maps side by side, summary.csv."""
+    plt = _plt()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = [RunData(d) for d in run_dirs]
+    try:
+        labels = labels or [_label(r.dir) for r in runs]
+        plot_energy(runs, out / "energy_compare.png", labels)
+        n = len(runs)
+        for name, fn in (("crevasse_compare.png", lambda rd, ax, lab: plot_crevasses(rd, None, threshold, ax,
+                                                                                      _crev_title(rd, lab))),
+                         ("velocity_compare.png", lambda rd, ax, lab: plot_velocity(rd, None, window, ax, lab))):
+            fig, axes = plt.subplots(n, 1, figsize=(8, 3.2 * n), constrained_layout=True, squeeze=False)
+            for rd, ax, lab in zip(runs, axes[:, 0], labels):
+                fn(rd, ax, lab)
+            fig.savefig(out / name, dpi=110)
+            plt.close(fig)
+        rows = [summarize(rd, threshold, window) for rd in runs]
+    finally:
+        for r in runs:
+            r.close()
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    with open(out / "summary.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    return out
+
+
+def _crev_title(rd: RunData, label: str) -> str:
+    b = rd.frame(-1)["bond_broken"]
+    return f"{label}: {100.0 * b.mean():.2f} % broken"

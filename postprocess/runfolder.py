@@ -1,0 +1,286 @@
+"""The run folder: the results contract every tool relies on (no YADE here).
+
+A run folder ``DIR`` holds::
+
+    config.resolved.toml   the validated configuration, every key
+    manifest.json          status, completed flag, sizes, dt, timings, versions, git commit, seed
+    log.txt                the run's log
+    run.h5                 results (HDF5), see below
+    checkpoint.json        pointer to the newest checkpoint_NNNNNN/ (resumable runs)
+
+``run.h5`` (SI units, every dataset has a ``units`` attribute):
+
+* root attributes ``completed``, ``status``, ``dt``, ``sea_level``,
+  ``particle_diameter``, ``config`` (resolved TOML text), ``n_frames``;
+* ``/particles/position0`` (N,3) m, ``radius`` (N) m, ``mass`` (N) kg,
+  ``fixed`` (N) bool;
+* ``/bonds/pairs`` (M,2), ``length0`` (M) m, ``broken_time`` (M) s (NaN: intact);
+* ``/series/time`` s, ``kinetic_energy`` J, ``broken_bonds`` (cumulative
+  count), ``max_speed`` m/s, ``step``;
+* ``/frames/NNNNNN`` (time order) with attribute ``time`` and datasets
+  ``position`` (N,3) m, ``velocity`` (N,3) m/s, ``bond_strain`` (M) 1,
+  ``bond_broken`` (M) bool.
+
+Crash safety: while a run is going, frames are written as separate files
+``frames/NNNNNN.h5`` and the static arrays as ``static.h5``, each created
+under a temporary name and renamed into place; ``run.h5`` is then a small
+index (series, attributes and HDF5 external links to those files) that is
+itself replaced atomically after every frame. A SIGKILL at any moment
+therefore leaves a readable ``run.h5`` up to its last published frame. A
+finished run (completed or failed) is consolidated into one self-contained
+``run.h5`` (again written aside and renamed), and the helper files are
+removed. ``manifest.json`` is replaced atomically too and says
+``completed: true`` only after the consolidated file is in place.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+UNITS = {
+    "position0": "m", "radius": "m", "mass": "kg", "fixed": "1", "pairs": "1", "length0": "m",
+    "broken_time": "s", "time": "s", "kinetic_energy": "J", "broken_bonds": "1", "max_speed": "m s^-1",
+    "step": "1", "position": "m", "velocity": "m s^-1", "bond_strain": "1", "bond_broken": "1",
+    "dissipated_viscous": "J", "bed_drag_power": "W",
+}
+
+SERIES_KEYS = ("time", "step", "kinetic_energy", "broken_bonds", "max_speed")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and rename (atomic on POSIX)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def write_manifest(run_dir: Path, manifest: dict) -> None:
+    atomic_write_text(Path(run_dir) / "manifest.json", json.dumps(manifest, indent=2, sort_keys=True, default=_json))
+
+
+def read_manifest(run_dir: Path) -> dict:
+    p = Path(run_dir) / "manifest.json"
+    with open(p, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def _json(o):
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, (np.floating,)):
+        return float(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+def _dataset(group, name, data, **kw):
+    ds = group.create_dataset(name, data=data, **kw)
+    ds.attrs["units"] = UNITS.get(name, "1")
+    return ds
+
+
+def _h5_atomic(path: Path, fill) -> None:
+    """Create an HDF5 file by ``fill(h5file)`` under a temporary name, then rename it into place."""
+    import h5py
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with h5py.File(tmp, "w") as f:
+        fill(f)
+    with open(tmp, "rb+") as fh:
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+class RunWriter:
+    """Writes ``run.h5`` crash-safely (see the module docstring).
+
+    Parameters
+    ----------
+    run_dir : folder of the run
+    attrs : root attributes (dt, sea_level, particle_diameter, config, ...)
+    static : dict with position0, radius, mass, fixed (particles) and pairs, length0 (bonds)
+    """
+
+    def __init__(self, run_dir: Path, attrs: dict, static: dict | None = None):
+        self.dir = Path(run_dir)
+        self.attrs = dict(attrs)
+        self.frames_dir = self.dir / "frames"
+        self.frames: list[tuple[int, float]] = []
+        if static is not None:
+            self.frames_dir.mkdir(parents=True, exist_ok=True)
+            self._write_static(static)
+
+    def _write_static(self, static: dict) -> None:
+        def fill(f):
+            p = f.create_group("particles")
+            for k in ("position0", "radius", "mass", "fixed"):
+                _dataset(p, k, static[k])
+            b = f.create_group("bonds")
+            for k in ("pairs", "length0"):
+                _dataset(b, k, static[k])
+
+        _h5_atomic(self.dir / "static.h5", fill)
+
+    def write_frame(self, index: int, time: float, arrays: dict, kind: str = "regular") -> None:
+        """Write frame ``index`` (datasets position, velocity, bond_strain, bond_broken)."""
+        def fill(f):
+            f.attrs["time"] = float(time)
+            f.attrs["kind"] = kind
+            for k, v in arrays.items():
+                _dataset(f, k, v, compression="gzip", compression_opts=1, shuffle=True)
+
+        _h5_atomic(self.frames_dir / f"{index:06d}.h5", fill)
+        self.frames = [fr for fr in self.frames if fr[0] < index] + [(index, float(time))]
+
+    def truncate_frames(self, last_index: int) -> None:
+        """Forget frames after ``last_index`` (resume from a checkpoint)."""
+        self.frames = [fr for fr in self.frames if fr[0] <= last_index]
+
+    def publish(self, series: dict, bonds_broken_time: np.ndarray, status: str) -> None:
+        """Replace run.h5 by an index linking static.h5 and the frames written so far."""
+        import h5py
+
+        def fill(f):
+            self._root(f, series, bonds_broken_time, status, completed=False)
+            f["particles"] = h5py.ExternalLink("static.h5", "/particles")
+            for k in ("pairs", "length0"):
+                f["bonds"][k] = h5py.ExternalLink("static.h5", f"/bonds/{k}")
+            fr = f.create_group("frames")
+            for idx, _ in self.frames:
+                fr[f"{idx:06d}"] = h5py.ExternalLink(f"frames/{idx:06d}.h5", "/")
+
+        _h5_atomic(self.dir / "run.h5", fill)
+
+    def _root(self, f, series, broken_time, status, completed):
+        for k, v in self.attrs.items():
+            f.attrs[k] = v
+        f.attrs["completed"] = bool(completed)
+        f.attrs["status"] = status
+        f.attrs["n_frames"] = len(self.frames)
+        s = f.create_group("series")
+        for k, v in series.items():
+            _dataset(s, k, np.asarray(v))
+        b = f.require_group("bonds")
+        _dataset(b, "broken_time", np.asarray(broken_time, dtype=float))
+
+    def finalize(self, series: dict, bonds_broken_time: np.ndarray, status: str, completed: bool) -> None:
+        """Consolidate everything into one self-contained run.h5 and remove the helper files."""
+        import h5py
+
+        def fill(f):
+            self._root(f, series, bonds_broken_time, status, completed)
+            with h5py.File(self.dir / "static.h5", "r") as st:
+                st.copy("particles", f)
+                for k in ("pairs", "length0"):
+                    st.copy(f"bonds/{k}", f["bonds"])
+            fr = f.create_group("frames")
+            for idx, _ in self.frames:
+                with h5py.File(self.frames_dir / f"{idx:06d}.h5", "r") as src:
+                    g = fr.create_group(f"{idx:06d}")
+                    for k, v in src.attrs.items():
+                        g.attrs[k] = v
+                    for k in src:
+                        src.copy(k, g)
+
+        _h5_atomic(self.dir / "run.h5", fill)
+        shutil.rmtree(self.frames_dir, ignore_errors=True)
+        try:
+            (self.dir / "static.h5").unlink()
+        except FileNotFoundError:
+            pass
+
+
+# --------------------------------------------------------------------------
+# Reading
+# --------------------------------------------------------------------------
+
+class RunData:
+    """Read access to a run folder (run.h5 + manifest), linked or consolidated.
+
+    Use as a context manager; ``frame(k)`` returns a dict of arrays.
+    """
+
+    def __init__(self, run_dir: str | Path):
+        import h5py
+
+        self.dir = Path(run_dir)
+        path = self.dir / "run.h5"
+        if not path.exists():
+            raise FileNotFoundError(f"{self.dir}: no run.h5 (is this a run folder?)")
+        self.h5 = h5py.File(path, "r")
+        try:
+            self.manifest = read_manifest(self.dir)
+        except FileNotFoundError:
+            self.manifest = {}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        self.h5.close()
+
+    @property
+    def attrs(self) -> dict:
+        return dict(self.h5.attrs)
+
+    def _bonds(self, name):
+        return self.h5["bonds"][name][()]
+
+    @property
+    def pairs(self) -> np.ndarray:
+        return self._bonds("pairs")
+
+    @property
+    def length0(self) -> np.ndarray:
+        return self._bonds("length0")
+
+    @property
+    def broken_time(self) -> np.ndarray:
+        return self.h5["bonds"]["broken_time"][()]
+
+    @property
+    def position0(self) -> np.ndarray:
+        return self.h5["particles"]["position0"][()]
+
+    @property
+    def fixed(self) -> np.ndarray:
+        return self.h5["particles"]["fixed"][()]
+
+    @property
+    def mass(self) -> np.ndarray:
+        return self.h5["particles"]["mass"][()]
+
+    @property
+    def radius(self) -> np.ndarray:
+        return self.h5["particles"]["radius"][()]
+
+    def series(self) -> dict:
+        return {k: v[()] for k, v in self.h5["series"].items()}
+
+    def frame_names(self) -> list[str]:
+        return sorted(self.h5["frames"].keys()) if "frames" in self.h5 else []
+
+    def frame_times(self) -> np.ndarray:
+        return np.array([self.h5["frames"][n].attrs["time"] for n in self.frame_names()])
+
+    def frame(self, k: int) -> dict:
+        """Frame number ``k`` in time order (negative counts from the end)."""
+        names = self.frame_names()
+        g = self.h5["frames"][names[k]]
+        out = {key: g[key][()] for key in g}
+        out["time"] = float(g.attrs["time"])
+        out["kind"] = str(g.attrs.get("kind", "regular"))
+        return out

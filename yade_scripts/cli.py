@@ -1,0 +1,158 @@
+"""``hidem``: the command line.
+
+    hidem check CONFIG [--set k=v ...]            validate only
+    hidem run CONFIG --out DIR [--set k=v ...]    the two-phase run into a run folder
+    hidem run --resume DIR                        continue from the newest checkpoint
+    hidem post DIR [DIR ...] [--compare OUT]      figures, VTK, summary.json
+    hidem sweep SWEEP --out DIR [--jobs N]        a parameter sweep (Dask)
+    hidem export CONFIG --out FILE                the geometry as HiDEM's text grid
+
+Bad input prints one line per problem (no traceback) and exits with code 2;
+a numerically unstable run exits with code 3.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+EXIT_INPUT = 2
+
+
+def _input_errors():
+    from glacier_setup.config import ConfigError
+    from glacier_setup.geometry import GeometryError
+    from glacier_setup.gridio import GridError
+
+    from .runner import RunError
+
+    return ConfigError, GeometryError, GridError, RunError
+
+
+def _fail(exc) -> int:
+    lines = getattr(exc, "errors", None) or str(exc).splitlines() or [repr(exc)]
+    for line in lines:
+        print(f"hidem: error: {line}", file=sys.stderr)
+    return EXIT_INPUT
+
+
+def cmd_check(args) -> int:
+    from glacier_setup.config import load_config
+
+    cfg = load_config(args.config, args.set)
+    msg = f"{args.config}: ok ({cfg.scene.kind}, d = {cfg.particles.diameter} m, {cfg.particles.lattice})"
+    if args.geometry:
+        from .runner import prepare
+
+        packing, info = prepare(cfg)
+        msg += (f"; {packing.n_particles} particles, {packing.n_bonds} bonds, critical dt "
+                f"{info['dt_critical']:.4g} s")
+    print(msg)
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .runner import RunError, run_new, run_resume
+
+    if args.resume:
+        if args.config or args.set or args.out:
+            raise RunError("--resume DIR takes no CONFIG, --set or --out (the run folder has its config)")
+        return run_resume(Path(args.resume), progress=not args.no_progress, quiet=args.quiet)
+    if not args.config or not args.out:
+        raise RunError("hidem run needs CONFIG and --out DIR (or --resume DIR)")
+    from glacier_setup.config import load_config
+
+    cfg = load_config(args.config, args.set)
+    return run_new(cfg, Path(args.out), force=args.force, progress=not args.no_progress, quiet=args.quiet,
+                   config_file=str(args.config), overrides=args.set)
+
+
+def cmd_post(args) -> int:
+    from postprocess.post import compare_runs, post_run
+
+    for d in args.dirs:
+        out = post_run(Path(d), window=args.window, threshold=args.threshold, vtk=not args.no_vtk)
+        print(f"{d}: wrote {out}")
+    if args.compare:
+        out = compare_runs([Path(d) for d in args.dirs], Path(args.compare))
+        print(f"comparison: {out}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .sweep import run_sweep
+
+    return run_sweep(Path(args.sweep), Path(args.out), jobs=args.jobs, scheduler=args.scheduler,
+                     batch_table=args.yade_batch_table, dry_run=args.dry_run)
+
+
+def cmd_export(args) -> int:
+    from glacier_setup.config import load_config
+    from glacier_setup.geometry import build_geometry
+    from glacier_setup.gridio import write_hidem
+
+    cfg = load_config(args.config, args.set)
+    write_hidem(args.out, build_geometry(cfg).grid())
+    print(f"wrote {args.out}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hidem", description="HiDEM glacier fracture on YADE")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    c = sub.add_parser("check", help="validate a configuration (no simulation)")
+    c.add_argument("config")
+    c.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    c.add_argument("--geometry", action="store_true", help="also build the packing and report its size")
+    c.set_defaults(func=cmd_check)
+
+    r = sub.add_parser("run", help="run a configuration into a run folder")
+    r.add_argument("config", nargs="?")
+    r.add_argument("--out", help="run folder to create")
+    r.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    r.add_argument("--force", action="store_true", help="overwrite an existing run folder")
+    r.add_argument("--resume", metavar="DIR", help="continue an interrupted run from its newest checkpoint")
+    r.add_argument("--quiet", action="store_true", help="log only to DIR/log.txt")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    q = sub.add_parser("post", help="figures, VTK files and summary.json of run folders")
+    q.add_argument("dirs", nargs="+")
+    q.add_argument("--compare", metavar="OUT", help="also write comparison figures of all runs into OUT")
+    q.add_argument("--window", type=float, default=1.0, help="s, averaging window of the velocity map (last W s)")
+    q.add_argument("--threshold", type=float, default=0.01, help="crevasse strain threshold (seed: 0.01)")
+    q.add_argument("--no-vtk", action="store_true", help="skip the ParaView files")
+    q.set_defaults(func=cmd_post)
+
+    s = sub.add_parser("sweep", help="run a parameter sweep (one process per run, Dask)")
+    s.add_argument("sweep")
+    s.add_argument("--out", required=True)
+    s.add_argument("--jobs", type=int, default=1, help="runs at once on a local cluster")
+    s.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port)")
+    s.add_argument("--yade-batch-table", metavar="FILE", help="only write the equivalent yade-batch table")
+    s.add_argument("--dry-run", action="store_true", help="list the runs without running them")
+    s.set_defaults(func=cmd_sweep)
+
+    e = sub.add_parser("export", help="write the configured geometry as HiDEM's text grid")
+    e.add_argument("config")
+    e.add_argument("--out", required=True)
+    e.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    e.set_defaults(func=cmd_export)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    errors = _input_errors()
+    try:
+        return int(args.func(args) or 0)
+    except errors as exc:
+        return _fail(exc)
+    except KeyboardInterrupt:
+        print("hidem: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
