@@ -128,18 +128,39 @@ def fill_columns(lattice: str, d: float, x0: float, x1: float, y0: float, y1: fl
     return np.ascontiguousarray(pts[order])
 
 
-def find_bonds(pos: np.ndarray, d: float, tol: float = 0.01) -> np.ndarray:
+def find_bonds(pos: np.ndarray, d: float, tol: float = 0.01, boxsize=None) -> np.ndarray:
     """All pairs (i < j) closer than (1 + tol) d: the nearest neighbours (M, 2) int64.
 
     The next shell of a close-packed lattice is at sqrt(2) d, so any tol
-    below 0.4 selects exactly the touching neighbours.
+    below 0.4 selects exactly the touching neighbours. ``boxsize`` (3,) makes
+    the search periodic (positions must lie in [0, boxsize)).
     """
     from scipy.spatial import cKDTree
 
     if len(pos) < 2:
         return np.zeros((0, 2), dtype=np.int64)
-    tree = cKDTree(pos, leafsize=32, balanced_tree=False, compact_nodes=False)
+    tree = cKDTree(pos, leafsize=32, balanced_tree=False, compact_nodes=False, boxsize=boxsize)
     pairs = tree.query_pairs(r=(1.0 + tol) * d, output_type="ndarray")
     pairs = np.sort(pairs.astype(np.int64), axis=1)
     order = np.lexsort((pairs[:, 1], pairs[:, 0]))
     return pairs[order]
+
+
+def periodic_block(lattice: str, d: float, reps: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Sites of a periodic cell of ``reps`` lattice periods and the cell size (m).
+
+    Periods: hcp (d, sqrt(3) d, 2 h) with h = sqrt(2/3) d; fcc sqrt(2) d along
+    each cube axis. Sites lie inside [0, L) (offset from the faces).
+    """
+    h = LAYER_SPACING[lattice] * d
+    if lattice == "hcp":
+        period = np.array([d, math.sqrt(3.0) * d, 2.0 * h])
+    else:
+        period = np.full(3, math.sqrt(2.0) * d)
+    box = period * np.asarray(reps, dtype=float)
+    off = 0.25 * np.array([d, d, h])
+    eps = 1e-6 * d
+    pts = fill_columns(lattice, d, off[0], box[0] - eps, off[1], box[1] - eps, off[2],
+                       lambda xy: (np.full(len(xy), off[2]), np.full(len(xy), box[2] - eps),
+                                   np.ones(len(xy), bool)))
+    return pts, box

@@ -173,6 +173,39 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
                    timings=dict(geometry=t1 - t0, lattice=t2 - t1, bonds=t3 - t2, sets=t4 - t3, total=t4 - t0))
 
 
+def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray | None = None,
+                           boxsize=None, fixed: np.ndarray | None = None) -> Packing:
+    """A Packing of given sphere centres (validation scenes): bonds between touching spheres.
+
+    The geometry is the bounding box of the centres (padded by d), flat at its
+    lowest particle, with the configured uniform bed friction.
+    """
+    from .geometry import Geometry
+
+    d = cfg.particles.diameter
+    pos = np.ascontiguousarray(positions, dtype=float)
+    if bonds is None:
+        bonds = find_bonds(pos, d, boxsize=boxsize) if len(pos) > 1 else np.zeros((0, 2), np.int64)
+    lo = pos.min(axis=0) - d
+    hi = pos.max(axis=0) + d
+    x = np.array([lo[0], hi[0]])
+    y = np.array([lo[1], hi[1]])
+    one = np.ones((2, 2))
+    bed_z = cfg.bed.z if cfg.bed.kind == "flat" else lo[2]
+    geom = Geometry(x, y, one * hi[2], one * lo[2], one * bed_z, one * cfg.bed.friction, one.astype(bool),
+                    kind="custom", source="custom")
+    if boxsize is not None:
+        dv = pos[bonds[:, 1]] - pos[bonds[:, 0]]
+        dv -= np.round(dv / np.asarray(boxsize)) * np.asarray(boxsize)
+    else:
+        dv = pos[bonds[:, 1]] - pos[bonds[:, 0]]
+    length0 = np.sqrt(np.einsum("ij,ij->i", dv, dv))
+    sets = particle_sets(pos, geom, d, cfg.particles.lattice, 0.0)
+    if fixed is not None:
+        sets["fixed"] = np.asarray(fixed, dtype=bool)
+    return Packing(pos, d, particle_mass(cfg.ice.density, d), bonds, length0, sets, geom, cfg.particles.lattice)
+
+
 def _diameter_for_layers(thickness: float, layers: int, lattice: str) -> float:
     """Largest d that stacks ``layers`` layers in ``thickness``: d + (layers-1) h <= thickness."""
     return thickness / (1.0 + (layers - 1) * LAYER_SPACING[lattice])
@@ -188,4 +221,4 @@ def ice_volume(geom: Geometry) -> float:
     return float(vol - sum(n.volume(W) for n in geom.notches))
 
 
-__all__ = ["Packing", "build_packing", "fill_geometry", "particle_sets", "ice_volume", "CELL_VOLUME_FACTOR"]
+__all__ = ["Packing", "build_packing", "packing_from_positions", "fill_geometry", "particle_sets", "ice_volume", "CELL_VOLUME_FACTOR"]

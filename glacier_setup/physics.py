@@ -20,12 +20,16 @@ from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, neighbour_vectors
 # --------------------------------------------------------------------------
 #: Ratio between the lattice's Young's modulus along x measured in YADE and
 #: the affine (Cauchy-Born) estimate computed by :func:`affine_moduli`, per
-#: lattice. Measured by ``python -m yade_scripts.experiments calibration``
-#: (periodic cell, uniaxial stress from the 3x3 normal block of the measured
-#: stiffness, d = 1 m, beam_width 0.6236): see docs/validation.md. The test
-#: ``tests/test_validation_elastic.py::test_calibrated_young_modulus`` fails if
-#: the measured modulus drifts more than 2 % from ``ice.young``.
-MEASURED_CORRECTION = {"hcp": 1.0, "fcc": 1.0}
+#: lattice. Measured on 2026-12-14 by
+#: ``python -m yade_scripts.experiments calibration`` (periodic cell of 288
+#: hcp / 256 fcc particles, d = 1 m and 4 m, beam_width 0.6236, strain 2e-5,
+#: relaxed to an unbalanced force < 1e-9): E_x = 0.995266 x affine for hcp (its
+#: two-site basis relaxes internally), 1.0000167 x affine for fcc (a Bravais
+#: lattice: affine is exact). Independent of d and of the cell size (640
+#: particles gave the same 7 digits). The test
+#: ``tests/test_validation.py::test_calibrated_young_modulus`` fails if the
+#: measured modulus drifts more than 2 % from ``ice.young``.
+MEASURED_CORRECTION = {"hcp": 0.995266, "fcc": 1.0000167}
 
 
 @dataclass(frozen=True)

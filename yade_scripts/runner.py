@@ -193,8 +193,6 @@ class Run:
         self.n_total = max(1, int(round(cfg.run.duration / dt)))
         self.frame_every = max(1, int(round(cfg.run.output_interval / dt)))
         self.series_every = max(1, min(self.frame_every, int(round(cfg.series_interval / dt))))
-        self.check_every = cfg.fracture.check_interval
-        self.zone_every = cfg.drag.update_interval
         self.health_every = max(1, min(self.series_every, 100))
         self.fracture_step = int(math.ceil(cfg.fracture.after_time / dt - 1e-9))
         p = self.pk.positions
@@ -300,7 +298,6 @@ class Run:
         sim, cfg, log = self.sim, self.cfg, self.log
         self._schedule()
         prog = Progress(cfg.run.duration, self.progress_enabled)
-        viscous = cfg.damping.mode == "viscous"
         frac_enabled = cfg.fracture.enabled
         interval = cfg.run.checkpoint_interval
         t_loop = time.perf_counter()
@@ -313,14 +310,8 @@ class Run:
                     if frac_enabled and not sim.fracture_on and sim.iter >= self.fracture_step:
                         sim.enable_fracture()
                     t_step = time.perf_counter()
-                    sim.O.step()
+                    sim.advance()
                     it = sim.iter
-                    if viscous:
-                        sim.viscous_damping()
-                    if it % self.zone_every == 0:
-                        sim.update_zones()
-                    if sim.fracture_on and it % self.check_every == 0:
-                        sim.check_breakage()
                     self.wall_stepping += time.perf_counter() - t_step
                     if it % self.health_every == 0:
                         sim.health_check(*self.bounds)

@@ -41,6 +41,11 @@ BIG = 1e30          # Pa, "unbreakable" cohesion before the fracture time
 DETECT = 1.01       # interaction detection factor at step 0 (bonds within 1.01 d; glacier_setup uses the same)
 
 
+def _dof_mask(dofs: str) -> np.ndarray:
+    """(6,) array: 0 for the blocked degrees of freedom named in ``dofs`` ('xyzXYZ'), 1 elsewhere."""
+    return np.array([0.0 if c in dofs else 1.0 for c in "xyzXYZ"])
+
+
 class UnstableError(RuntimeError):
     """The simulation blew up (NaN, runaway speed, particles leaving the domain)."""
 
@@ -57,6 +62,9 @@ class Simulation:
     ----------
     cfg : Config
     packing : Packing
+    periodic_cell : (3,) array, optional
+        Make the scene a periodic cell of this size (m) (validation of bulk
+        elastic constants; bonds across the faces come from the packing).
     dt : float, optional
         Override the time step (s); default from ``cfg.run.dt``.
     track_energy : bool
@@ -66,9 +74,10 @@ class Simulation:
     """
 
     def __init__(self, cfg: Config, packing: Packing, dt: float | None = None, track_energy: bool = False,
-                 log=None, _scene_file=None):
+                 log=None, periodic_cell=None, _scene_file=None):
         self.cfg = cfg
         self.pk = packing
+        self.periodic_cell = None if periodic_cell is None else np.asarray(periodic_cell, dtype=float)
         self.log = log or (lambda msg: None)
         t0 = time.perf_counter()
         self.yade = load_yade(cfg.run.threads)
@@ -88,18 +97,17 @@ class Simulation:
         self.margin = packing.sets["margin"] & ~self.fixed
         if cfg.boundary.lateral == "fixed":
             self.fixed |= packing.sets["margin"]
+        # degrees of freedom the Python-side damping may change (x y z, then rotations X Y Z)
+        self.dof_free = np.ones((self.N, 6))
+        self.dof_free[self.fixed] = 0.0
+        if cfg.boundary.lateral == "slip":
+            self.dof_free[self.margin] *= _dof_mask("yXZ")
         self.drag_profile = ph.DragProfile(
             air=cfg.drag.air * d * d, water=cfg.drag.water * d * d, sea_level=cfg.water.sea_level,
             waterline_width=cfg.drag.waterline_width * d, bed_zone=cfg.drag.bed_zone * d,
             bed_transition=cfg.drag.bed_transition * d, water_enabled=cfg.water.enabled,
             has_bed=cfg.bed.kind != "none")
         self.drag_engines: dict[float, object] = {}
-        if _scene_file is None:
-            O.reset()
-            self._build_scene(dt, track_energy)
-        else:
-            self._load_scene(str(_scene_file))
-
         # ---- Python-side state
         M = packing.n_bonds
         self.bonds = packing.bonds
@@ -117,9 +125,15 @@ class Simulation:
         self.c_pair = ph.pair_damping_coefficient(cfg.damping.pair_ratio, self.stiff.kn, self.mass)
         self.c_rot = ph.pair_rotational_damping(cfg.damping.pair_ratio, self.stiff.kr, self.inertia)
         self._laplacian = None
-        self.timings = dict(build=time.perf_counter() - t0, python=0.0)
+        self.timings = dict(build=0.0, python=0.0)
         if _scene_file is None:
-            self.update_zones(force=True)
+            O.reset()
+            self._build_scene(dt, track_energy)
+        else:
+            self._load_scene(str(_scene_file))
+
+        self.timings["build"] = time.perf_counter() - t0
+        if _scene_file is None:
             self.log(f"scene: {self.N} particles, {M} bonds, dt = {self.dt:.4g} s "
                      f"(critical {self.dt_critical:.4g} s), built in {self.timings['build']:.2f} s")
 
@@ -143,6 +157,11 @@ class Simulation:
         O.materials.append(self.bed_mat)
 
         # ---- bodies: particles first (ids 0..N-1), then the bed
+        if self.periodic_cell is not None:
+            if cfg.bed.kind != "none":
+                raise ValueError("a periodic cell needs bed.kind = \"none\"")
+            O.periodic = True
+            O.cell.setBox(*map(float, self.periodic_cell))
         O.bodies.append([utils.sphere((float(x), float(y), float(z)), R, material=self.ice_mat)
                          for x, y, z in self.pk.positions])
         for i in np.flatnonzero(self.fixed):
@@ -174,7 +193,8 @@ class Simulation:
         self.dt = self._choose_dt(dt)
         O.dt = self.dt
 
-        # ---- step 0 creates the bonds, then new contacts become Hertz-Mindlin
+        # ---- buoyancy and drag from the initial positions, then step 0 creates the bonds
+        self.update_zones(force=True)
         O.step()
         self.n_yade_bonds = self.count_bonds()
         if self.n_yade_bonds != self.pk.n_bonds:
@@ -312,9 +332,11 @@ class Simulation:
         self._state_iter = -1
 
     def block(self, ids, dofs: str) -> None:
-        """Block degrees of freedom ('xyzXYZ' letters) of particles ``ids``."""
+        """Block degrees of freedom ('xyzXYZ' letters) of particles ``ids``: velocities there stay as set."""
+        ids = np.asarray(list(ids), dtype=np.int64)
         for i in ids:
             self.O.bodies[int(i)].state.blockedDOFs = dofs
+        self.dof_free[ids] = _dof_mask(dofs)
 
     def set_loads(self, ids, force) -> None:
         """Constant external forces (N) on particles ``ids`` (added to buoyancy)."""
@@ -332,6 +354,28 @@ class Simulation:
     @property
     def iter(self) -> int:
         return int(self.O.iter)
+
+    def advance(self, n: int = 1) -> None:
+        """``n`` time steps of the full model: YADE's step, then the Python-side physics.
+
+        After every step: viscous pair damping (damping.mode = "viscous");
+        every ``drag.update_interval`` steps: drag levels and buoyancy; every
+        ``fracture.check_interval`` steps (once fracture is on): the combined
+        breakage rule.
+        """
+        O = self.O
+        viscous = self.cfg.damping.mode == "viscous"
+        zone_every = self.cfg.drag.update_interval
+        check_every = self.cfg.fracture.check_interval
+        for _ in range(n):
+            O.step()
+            it = O.iter
+            if viscous:
+                self.viscous_damping()
+            if it % zone_every == 0:
+                self.update_zones()
+            if self.fracture_on and it % check_every == 0:
+                self.check_breakage()
 
     # ------------------------------------------------------------------ derived quantities
     def kinetic_energy(self) -> float:
@@ -459,13 +503,13 @@ class Simulation:
         vel, ang = s["vel"].copy(), s["angvel"].copy()
         a = self.dt * self.c_pair / self.mass
         b = self.dt * self.c_rot / self.inertia
-        free = ~self.fixed
+        free_v, free_w = self.dof_free[:, :3], self.dof_free[:, 3:]
         e0 = 0.5 * self.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * self.inertia * np.einsum("ij,ij->", ang, ang)
-        for arr, coef in ((vel, a), (ang, b)):
+        for arr, coef, free in ((vel, a, free_v), (ang, b, free_w)):
             nsub = max(1, int(math.ceil(coef * 2.0 * degmax)))
             c = coef / nsub
             for _ in range(nsub):
-                arr -= c * (L @ arr) * free[:, None]
+                arr -= c * (L @ arr) * free
         e1 = 0.5 * self.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * self.inertia * np.einsum("ij,ij->", ang, ang)
         self.dissipated["viscous"] += e0 - e1
         self.write_velocities(vel, ang)

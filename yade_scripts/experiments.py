@@ -1,0 +1,691 @@
+"""Validation experiments: small YADE scenes measured against closed-form physics.
+
+Each experiment builds its scene through the production code path
+(:class:`~yade_scripts.simulation.Simulation` from a validated Config and a
+Packing), measures something, and returns a JSON-able dict with the measured
+values. The expectations (formulas) live in the tests and in
+:mod:`yade_scripts.validation_report`, never in the numbers produced here.
+
+Run one in its own process (one YADE scene per process)::
+
+    python -m yade_scripts.experiments calibration --params '{"lattice": "hcp"}'
+
+The last line of stdout is the JSON result.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from glacier_setup import physics as ph
+from glacier_setup.config import load_config
+from glacier_setup.lattice import LAYER_SPACING, fill_columns, periodic_block
+from glacier_setup.packing import packing_from_positions
+
+#: Overrides that switch off everything but the lattice (no gravity, water, drag, bed, breakage).
+BARE = ["gravity.g=0", "water.enabled=false", "drag.air=0", "drag.water=0", "bed.kind=none",
+        "fracture.enabled=false", "fracture.after_time=0", "damping.mode=newton", "damping.newton=0.0",
+        "run.duration=1", "run.output_interval=1"]
+
+
+def config(*extra):
+    return load_config(None, BARE + list(extra))
+
+
+def _sim(cfg, packing, **kw):
+    from .simulation import Simulation
+
+    return Simulation(cfg, packing, **kw)
+
+
+def box_positions(lattice: str, d: float, L: float, W: float, H: float, z0: float = 0.0,
+                  even_rows: bool = False) -> np.ndarray:
+    """Lattice sites with spheres inside [0, L] x [0, W] x [z0, z0 + H].
+
+    ``even_rows``: let the rows that start half a diameter later (hcp rows are
+    staggered by d/2) also end half a diameter later, so that every row has
+    the same length between its first and last site (uniform end loading).
+    """
+    R = 0.5 * d
+    x1 = L - R + (0.5 * d if even_rows else 0.0)
+    return fill_columns(lattice, d, R, x1, R, W - R, z0 + R,
+                        lambda xy: (np.full(len(xy), z0 + R), np.full(len(xy), z0 + H - R + 1e-6 * d),
+                                    np.ones(len(xy), bool)))
+
+
+def _settle(sim, measure, rtol: float = 1e-4, window: int = 500, max_steps: int = 100000) -> int:
+    """Step until ``measure()`` changes by less than rtol (relative) over ``window`` steps."""
+    prev = measure()
+    for k in range(window, max_steps + 1, window):
+        sim.advance(window)
+        cur = measure()
+        if abs(cur - prev) <= rtol * max(abs(cur), 1e-300):
+            return k
+        prev = cur
+    return max_steps
+
+
+def _relax(sim, max_steps: int, tol: float = 1e-5, every: int = 50) -> int:
+    utils = sim.utils
+    for k in range(max_steps):
+        sim.advance()
+        if k % every == every - 1 and utils.unbalancedForce() < tol:
+            return k + 1
+    return max_steps
+
+
+# --------------------------------------------------------------------------
+# 1. elastic constants (calibration)
+# --------------------------------------------------------------------------
+
+def calibration(lattice: str = "hcp", d: float = 1.0, reps=(6, 4, 3), strain: float = 2e-5,
+                beam_width: float | None = None, relax_tol: float = 1e-6, relax_max: int = 20000) -> dict:
+    """Uniaxial-stress moduli of the bulk lattice from a periodic cell.
+
+    Three successive small normal strains (x, then y, then z) are applied
+    through the cell's velocity gradient; after each, the cell relaxes under
+    strong non-viscous damping (internal, non-affine relaxation included)
+    and the Love-Weber stress is read. The stress increments give the 3x3
+    normal block of the stiffness, inverted for E_x, E_y, E_z and Poisson's
+    ratios (uniaxial stress).
+    """
+    extra = [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "damping.newton=0.7"]
+    if beam_width is not None:
+        extra.append(f"bonds.beam_width={beam_width}")
+    cfg = config(*extra)
+    pos, box = periodic_block(lattice, d, tuple(reps))
+    pk = packing_from_positions(cfg, pos, boxsize=box)
+    sim = _sim(cfg, pk, periodic_cell=box)
+    from yade.minieigenHP import Matrix3
+
+    O, utils = sim.O, sim.utils
+    dt = sim.dt
+    n_ramp = 100
+    stresses = [np.array(utils.getStress()).reshape(3, 3)]
+    strains = [np.zeros((3, 3))]
+    relax_steps = []
+    for axis in range(3):
+        vg = np.zeros((3, 3))
+        vg[axis, axis] = strain / (n_ramp * dt)
+        O.cell.velGrad = Matrix3(*vg.ravel())
+        for _ in range(n_ramp):
+            O.step()
+        O.cell.velGrad = Matrix3(*np.zeros(9))
+        relax_steps.append(_relax(sim, relax_max, tol=relax_tol))
+        F = np.array(O.cell.trsf).reshape(3, 3)
+        strains.append(0.5 * (F + F.T) - np.eye(3))
+        stresses.append(np.array(utils.getStress()).reshape(3, 3))
+    C3 = np.zeros((3, 3))
+    for axis in range(3):
+        ds = stresses[axis + 1] - stresses[axis]
+        de = strains[axis + 1] - strains[axis]
+        C3[:, axis] = np.diag(ds) / de[axis, axis]
+    C3 = 0.5 * (C3 + C3.T)
+    mod = ph.moduli_from_normal_block(C3)
+    aff = ph.affine_moduli(lattice, (beam_width or cfg.bonds.beam_width) ** 2)
+    kn_over_d = sim.stiff.kn / d
+    return dict(lattice=lattice, d=d, n_particles=pk.n_particles, strain=strain, young_target=cfg.ice.young,
+                C3=C3.tolist(), relax_steps=relax_steps,
+                E_x=mod["E_x"], E_y=mod["E_y"], E_z=mod["E_z"], nu_xy=mod["nu_xy"], nu_xz=mod["nu_xz"],
+                nu_zx=mod["nu_zx"], E_x_affine=aff["E_x"] * kn_over_d, E_z_affine=aff["E_z"] * kn_over_d,
+                shear_ratio=sim.stiff.shear_ratio)
+
+
+def _linear_slope(x: np.ndarray, u: np.ndarray) -> float:
+    A = np.column_stack([x, np.ones_like(x)])
+    return float(np.linalg.lstsq(A, u, rcond=None)[0][0])
+
+
+def uniaxial_block(lattice: str = "hcp", d: float = 1.0, size=(16, 8, 8), axis: int = 0,
+                   strain: float = 1e-4, relax_tol: float = 1e-5, relax_max: int = 60000) -> dict:
+    """A finite block pulled along ``axis`` by its two end layers (lateral faces free).
+
+    The end layers are held along ``axis`` only (free laterally) and moved
+    apart to the given strain, then the block relaxes. E_block = F / A over
+    the gauge strain (slope of the displacement in the middle half), A = cell
+    volume / cell length along the axis; Poisson's ratio from the lateral
+    displacement slope. Surface particles have fewer bonds, so a finite block
+    is softer than the bulk by a few percent.
+    """
+    cfg = config(f"particles.diameter={d}", f'particles.lattice="{lattice}"', "damping.newton=0.7")
+    L, W, H = (np.asarray(size, dtype=float) * d)
+    pos = box_positions(lattice, d, L, W, H, even_rows=(axis == 0 and lattice == "hcp"))
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    O = sim.O
+    c = pos[:, axis]
+    h_axis = d if axis == 0 else (math.sqrt(3) / 2 * d if axis == 1 else LAYER_SPACING[lattice] * d)
+    # end planes: along x the rows are staggered by d/2, so take the first site of every row
+    grip = 0.75 * d if axis == 0 else 0.5 * h_axis
+    lo_ids = np.flatnonzero(c < c.min() + grip)
+    hi_ids = np.flatnonzero(c > c.max() - grip)
+    dof = "xyz"[axis]
+    sim.block(lo_ids, dof)
+    sim.block(hi_ids, dof)
+    length = c.max() - c.min() - (0.5 * d if axis == 0 and lattice == "hcp" else 0.0)
+    n_ramp = 400
+    v = np.zeros(3)
+    v[axis] = strain * length / (n_ramp * sim.dt)
+    sim.set_velocities(hi_ids, v)
+    for _ in range(n_ramp):
+        sim.advance()
+    sim.set_velocities(hi_ids, np.zeros(3))
+    direction = np.zeros(3)
+    direction[axis] = 1.0
+    # the bonds pull the held end towards the block: reaction along +axis
+    steps = _settle(sim, lambda: sim.sum_force(lo_ids, tuple(direction)), rtol=relax_tol, max_steps=relax_max)
+    force = sim.sum_force(lo_ids, tuple(direction))
+    p = sim.state()["pos"]
+    u = p - pos
+    mid = (c > c.min() + 0.25 * length) & (c < c.max() - 0.25 * length)
+    eps_axial = _linear_slope(pos[mid, axis], u[mid, axis])
+    lat = [a for a in range(3) if a != axis]
+    eps_lat = [_linear_slope(pos[mid, a], u[mid, a]) for a in lat]
+    spacing = {0: d, 1: math.sqrt(3) / 2 * d, 2: LAYER_SPACING[lattice] * d}
+    n_planes = len(np.unique(np.round(c / (0.25 * spacing[axis]))))  # planes along the axis (rows/layers)
+    cell_len = (length + spacing[axis]) if axis != 0 else (length + d)
+    area = pk.n_particles * (d ** 3 / math.sqrt(2)) / cell_len
+    sigma = force / area
+    return dict(lattice=lattice, d=d, size=list(size), axis=axis, n_particles=pk.n_particles,
+                strain_gauge=eps_axial, force=force, area=area, stress=sigma, E_block=sigma / eps_axial,
+                poisson=[-e / eps_axial for e in eps_lat], lateral_axes=lat, relax_steps=steps,
+                young_target=cfg.ice.young, n_planes=n_planes)
+
+
+def wave(d: float = 1.0, length: int = 120, section: int = 4, v0: float = 0.01) -> dict:
+    """A velocity step at one end of a slender free bar; arrival times along it.
+
+    The end layer moves at v0 from t = 0; a gauge's arrival time is the first
+    time the mean x-velocity of its slice reaches v0/2. The front speed is the
+    slope of gauge position against arrival time (least squares over gauges
+    between 20 % and 70 % of the length, before the reflection returns).
+    """
+    cfg = config(f"particles.diameter={d}", "damping.mode=contact")
+    L = length * d
+    pos = box_positions("hcp", d, L, section * d, section * d)
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    O = sim.O
+    x = pos[:, 0]
+    end = np.flatnonzero(x < x.min() + 0.5 * d)
+    sim.block(end, "x")
+    sim.set_velocities(end, (v0, 0, 0))
+    gx = np.linspace(x.min() + 0.2 * L, x.min() + 0.7 * L, 6)
+    slices = [np.flatnonzero(np.abs(x - g) < 0.6 * d) for g in gx]
+    arrival = [np.nan] * len(gx)
+    t_max = 1.2 * L / math.sqrt(cfg.ice.young / cfg.ice.density)
+    while sim.time < t_max and any(np.isnan(arrival)):
+        sim.advance()
+        vel = sim.state()["vel"][:, 0]
+        for k, idx in enumerate(slices):
+            if np.isnan(arrival[k]) and vel[idx].mean() >= 0.5 * v0:
+                arrival[k] = sim.time
+    arr = np.array(arrival)
+    ok = np.isfinite(arr)
+    speed = _linear_slope(arr[ok], gx[ok]) if ok.sum() >= 2 else float("nan")
+    return dict(d=d, length=length, section=section, n_particles=pk.n_particles, gauges=gx.tolist(),
+                arrival=arr.tolist(), speed=speed, young=cfg.ice.young, density=cfg.ice.density, dt=sim.dt)
+
+
+def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float = 1.0, periods: float = 2.0,
+             settle_drag: float = 4.0e3, settle_time: float = 15.0) -> dict:
+    """A free, wide block in water: heave period (no drag) and equilibrium freeboard (with drag).
+
+    Heave: the block starts ``offset`` m above its hydrostatic equilibrium and
+    oscillates freely (no drag, no damping); the period is the mean spacing
+    of the maxima and minima of the centre of mass (times 2). Freeboard: the
+    same block, started at equilibrium + offset, settles under water drag; the
+    freeboard is the height of the top cells' upper face above sea level. A
+    footprint much wider than the height keeps the block from rocking.
+    """
+    out = dict(d=d, footprint=footprint, layers=layers)
+    h = LAYER_SPACING["hcp"] * d
+    rho_i, rho_w = 930.0, 1030.0
+    fb = 1 - rho_i / rho_w
+    H_eff = layers * h
+    W = footprint * d
+    # bottom layer centre such that the top of the top cells stands fb H_eff + offset above sea level
+    z_bottom_centre = fb * H_eff + offset - H_eff + 0.5 * h
+    pos = box_positions("hcp", d, W, W, (layers - 1) * h + d, z_bottom_centre - 0.5 * d)
+    n_layers = len(np.unique(np.round(pos[:, 2] / (0.25 * h))))
+    if n_layers != layers:
+        raise RuntimeError(f"floating block has {n_layers} layers, expected {layers}")
+    for phase in ("heave", "settle"):
+        drag = 0.0 if phase == "heave" else settle_drag
+        cfg = load_config(None, [f"particles.diameter={d}", "bed.kind=none", "fracture.enabled=false",
+                                 "fracture.after_time=0", "drag.air=0", f"drag.water={drag}",
+                                 "damping.mode=contact", "water.sea_level=0", "run.duration=1",
+                                 "run.output_interval=1"])
+        pk = packing_from_positions(cfg, pos)
+        sim = _sim(cfg, pk)
+        if phase == "heave":
+            T = 2 * math.pi * math.sqrt(rho_i * H_eff / (rho_w * cfg.gravity.g))
+            zs, ts = [], []
+            while sim.time < periods * T:
+                sim.advance()
+                if sim.iter % 5 == 0:
+                    zs.append(sim.state()["pos"][:, 2].mean())
+                    ts.append(sim.time)
+            zs, ts = np.array(zs), np.array(ts)
+            ext = [k for k in range(1, len(zs) - 1) if (zs[k] - zs[k - 1]) * (zs[k + 1] - zs[k]) < 0]
+            period = 2 * float(np.mean(np.diff(ts[ext]))) if len(ext) >= 2 else float("nan")
+            out.update(heave_period=period, heave_period_expected=T, heave_extrema=len(ext),
+                       heave_amplitude=float(zs.max() - zs.min()) / 2, H_eff=H_eff, n_layers=n_layers,
+                       n_particles=pk.n_particles)
+        else:
+            while sim.time < settle_time:
+                sim.advance()
+            p = sim.state()["pos"]
+            top = p[:, 2].max() + 0.5 * h
+            drift = float(np.abs(p[:, :2].mean(axis=0) - pos[:, :2].mean(axis=0)).max())
+            out.update(freeboard=float(top - cfg.water.sea_level), freeboard_expected=fb * H_eff,
+                       freeboard_fraction=float(top - cfg.water.sea_level) / H_eff, freeboard_fraction_expected=fb,
+                       layer_spacing=h, horizontal_drift=drift, settle_time=settle_time,
+                       residual_speed=float(np.abs(sim.state()["vel"]).max()))
+    return out
+
+
+def cantilever(d: float = 1.0, span: int = 48, width: int = 4, depth: int = 6, load: float = 2.0e5,
+               dt_factor: float = 1.0, rtol: float = 2e-5, max_steps: int = 400000,
+               periodic_width: bool = False) -> dict:
+    """A slender cantilever (span/depth >= 8) clamped at x = 0 with a tip load P (downwards).
+
+    Clamp: the first two columns of particles fixed. The load is spread over
+    the last column (permanent forces). ``periodic_width``: the beam is
+    periodic across y (a plate strip of infinite width, plane strain, no side
+    faces); ``width`` then counts lattice periods (sqrt 3 d each) and ``load``
+    is per that width. The static deflection is reached by dynamic relaxation: a
+    linear drag on every particle critically damps the first bending mode
+    (omega_1 = 3.516 sqrt(E I / (rho A L^4))) without changing the static
+    answer. The tip deflection is the mean vertical displacement of the last
+    column.
+    """
+    h = LAYER_SPACING["hcp"] * d
+    L, Hh = span * d, depth * h + (d - h)
+    cfg0 = config(f"particles.diameter={d}")
+    if periodic_width:
+        Wy = width * math.sqrt(3) * d
+        margin = 4 * d
+        box = np.array([L + 2 * margin, Wy, Hh + 2 * margin])
+        R = 0.5 * d
+        pos = fill_columns("hcp", d, margin + R, margin + L - R, 0.25 * d, Wy - 1e-6 * d, margin + R,
+                           lambda xy: (np.full(len(xy), margin + R), np.full(len(xy), margin + Hh - R + 1e-6 * d),
+                                       np.ones(len(xy), bool)))
+    else:
+        box = None
+        pos = box_positions("hcp", d, L, width * math.sqrt(3) / 2 * d + d, Hh)
+    x = pos[:, 0]
+    n_layers = len(np.unique(np.round(pos[:, 2] / (0.25 * h))))
+    depth_eff = n_layers * h
+    width_eff = len(pos) * d ** 3 / math.sqrt(2) / (depth_eff * (x.max() - x.min() + d))
+    I = width_eff * depth_eff ** 3 / 12
+    A = width_eff * depth_eff
+    omega1 = 3.516 * math.sqrt(cfg0.ice.young * I / (cfg0.ice.density * A * L ** 4))
+    m = ph.particle_mass(cfg0.ice.density, d)
+    air = 2.0 * omega1 * m / d ** 2  # per particle C = air d^2 = 2 m omega_1 (critical for mode 1)
+    cfg = config(f"particles.diameter={d}", "damping.mode=contact", f"drag.air={air}")
+    fixed = x < x.min() + 1.5 * d
+    pk = packing_from_positions(cfg, pos, fixed=fixed, boxsize=box)
+    sim = _sim(cfg, pk, periodic_cell=box)
+    if dt_factor != 1.0:
+        sim.O.dt = sim.dt = sim.dt * dt_factor
+    tip = np.flatnonzero(x > x.max() - 0.5 * d)
+    sim.set_loads(tip, np.tile([0.0, 0.0, -load / len(tip)], (len(tip), 1)))
+    deflect = lambda: -float((sim.state()["pos"][tip, 2] - pos[tip, 2]).mean())  # noqa: E731
+    steps = _settle(sim, deflect, rtol=rtol, window=max(200, int(0.25 * 2 * math.pi / omega1 / sim.dt)),
+                    max_steps=max_steps)
+    deflection = deflect()
+    x_clamp = 0.5 * (x[fixed].max() + x[~fixed].min())
+    span_len = float(x[tip].mean() - x_clamp)
+    return dict(d=d, span=span, width=width, depth=depth, n_particles=pk.n_particles, load=load,
+                deflection=deflection, span_length=span_len, depth_eff=depth_eff, width_eff=width_eff,
+                n_layers=n_layers, relax_steps=steps, dt=sim.dt, young=cfg.ice.young, omega1=omega1,
+                periodic_width=periodic_width)
+
+
+def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_time: float = 0.0,
+            duration: float | None = None, lattice: str = "hcp") -> dict:
+    """A block pulled along x at a constant strain rate until it fails.
+
+    End layers held along x only; the far end moves. Records the reaction
+    force, the number of broken bonds and the first-break time. Viscous pair
+    damping (ratio 0.5) keeps the loading quasi-static.
+    """
+    cfg = load_config(None, [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "gravity.g=0",
+                             "water.enabled=false", "drag.air=0", "bed.kind=none", "fracture.enabled=true",
+                             f"fracture.after_time={after_time}", "damping.mode=viscous", "damping.pair_ratio=0.5",
+                             "fracture.check_interval=1", "run.duration=100", "run.output_interval=1"])
+    L, W, H = (np.asarray(size, dtype=float) * d)
+    pos = box_positions(lattice, d, L, W, H, even_rows=lattice == "hcp")
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    O = sim.O
+    x = pos[:, 0]
+    lo = np.flatnonzero(x < x.min() + 0.75 * d)  # first site of every (staggered) row
+    hi = np.flatnonzero(x > x.max() - 0.75 * d)
+    sim.block(lo, "x")
+    sim.block(hi, "x")
+    length = x.max() - x.min() - (0.5 * d if lattice == "hcp" else 0.0)  # grip-to-grip length of every row
+    v = strain_rate * length
+    sim.set_velocities(hi, (v, 0, 0))
+    eps_c = cfg.fracture.strain_threshold
+    area = pk.n_particles * (d ** 3 / math.sqrt(2)) / (length + d)
+    t_end = duration if duration is not None else 3.0 * eps_c / strain_rate + after_time
+    forces, times, broken = [], [], []
+    first_break = None
+    while sim.time < t_end:
+        if not sim.fracture_on and sim.time >= after_time:
+            sim.enable_fracture()
+        sim.advance()
+        nb = int(sim.broken.sum())
+        if nb and first_break is None:
+            first_break = sim.time
+        if sim.iter % 5 == 0:
+            forces.append(sim.sum_force(lo))
+            times.append(sim.time)
+            broken.append(nb)
+        if nb > 0.02 * pk.n_bonds and sim.time > (first_break or 0) + 0.2 * eps_c / strain_rate:
+            break
+    sim.reconcile_bonds()
+    forces = np.array(forces)
+    k = int(np.argmax(forces))
+    return dict(d=d, size=list(size), n_particles=pk.n_particles, n_bonds=pk.n_bonds, area=area,
+                peak_force=float(forces[k]), peak_stress=float(forces[k] / area), peak_time=float(times[k]),
+                peak_strain=float(times[k] * strain_rate), first_break_time=first_break,
+                broken_at_end=int(sim.broken.sum()), after_time=after_time, strain_rate=strain_rate,
+                young=cfg.ice.young, eps_c=eps_c,
+                broken_before_after_time=int(np.sum(sim.broken_time < after_time - 1e-12)))
+
+
+def tension_periodic(lattice: str = "hcp", d: float = 1.0, reps=(8, 4, 3), strain_rate: float = 0.02,
+                     nu_lateral=None) -> dict:
+    """Uniaxial tension of the bulk lattice (periodic cell) until the first bonds break.
+
+    The cell is stretched along x at ``strain_rate`` (1/s) while its lateral
+    sizes shrink at -nu strain_rate (nu: the lattice's Poisson ratios from the
+    calibration, passed in ``nu_lateral`` or measured here first), which keeps
+    the lateral stresses ~0 (reported). Breakage is YADE's exact tension rule
+    (no rotations in a uniform strain). Returns the peak sigma_xx, the strain
+    at the first break and the residual lateral stress.
+    """
+    if nu_lateral is None:
+        cal = calibration(lattice, d)
+        nu_lateral = (cal["nu_xy"], cal["nu_xz"])
+    cfg = config(f"particles.diameter={d}", f'particles.lattice="{lattice}"', "fracture.enabled=true",
+                 "damping.mode=newton", "damping.newton=0.2")
+    pos, box = periodic_block(lattice, d, tuple(reps))
+    pk = packing_from_positions(cfg, pos, boxsize=box)
+    sim = _sim(cfg, pk, periodic_cell=box)
+    from yade.minieigenHP import Matrix3
+
+    O, utils = sim.O, sim.utils
+    sim.enable_fracture()
+    vg = np.diag([strain_rate, -nu_lateral[0] * strain_rate, -nu_lateral[1] * strain_rate])
+    O.cell.velGrad = Matrix3(*vg.ravel())
+    eps_c = cfg.fracture.strain_threshold
+    sig, eps, lat = [], [], []
+    first_break = None
+    n0 = pk.n_bonds
+    while True:
+        O.step()
+        if sim.iter % 10 == 0:
+            S = np.array(utils.getStress()).reshape(3, 3)
+            F = np.array(O.cell.trsf).reshape(3, 3)
+            sig.append(S[0, 0])
+            eps.append(F[0, 0] - 1.0)
+            lat.append(max(abs(S[1, 1]), abs(S[2, 2])))
+            nb = n0 - sim.count_bonds()
+            if nb and first_break is None:
+                first_break = eps[-1]
+            if eps[-1] > 4.0 * eps_c or (first_break is not None and eps[-1] > first_break * 1.2):
+                break
+    sig = np.array(sig)
+    k = int(np.argmax(sig))
+    return dict(lattice=lattice, d=d, n_particles=pk.n_particles, n_bonds=n0, peak_stress=float(sig[k]),
+                strain_at_peak=float(eps[k]), first_break_strain=first_break, lateral_stress_at_peak=float(lat[k]),
+                young=cfg.ice.young, eps_c=eps_c, strain_rate=strain_rate, nu_lateral=list(nu_lateral),
+                broken_at_end=int(n0 - sim.count_bonds()))
+
+
+def energy(d: float = 1.0, span: int = 24, width: int = 4, depth: int = 4, mode: str = "none",
+           steps: int = 4000, ratio: float = 0.05, newton: float = 0.2) -> dict:
+    """Energy budget of a cantilever sagging under gravity from rest.
+
+    ``mode`` "none": only conservative forces (gravity, bonds); "viscous": the
+    seed's pair damping (its dissipation counted by the Python update);
+    "newton": YADE's non-viscous damping (YADE's nonviscDamp energy).
+    Returns the gravity work W_g, kinetic energy (translation + rotation),
+    elastic energy of the bonds and the dissipated energy.
+    """
+    damping = {"none": "contact", "viscous": "viscous", "newton": "newton"}[mode]
+    cfg = load_config(None, [f"particles.diameter={d}", "water.enabled=false", "drag.air=0", "bed.kind=none",
+                             "fracture.enabled=false", "fracture.after_time=0", f"damping.mode={damping}",
+                             f"damping.pair_ratio={ratio}", f"damping.newton={newton}", "run.duration=1",
+                             "run.output_interval=1"])
+    h = LAYER_SPACING["hcp"] * d
+    pos = box_positions("hcp", d, span * d, width * math.sqrt(3) / 2 * d + d, depth * h + (d - h))
+    x = pos[:, 0]
+    pk = packing_from_positions(cfg, pos, fixed=x < x.min() + 1.5 * d)
+    sim = _sim(cfg, pk, track_energy=True)
+    O = sim.O
+    z0 = sim.state()["pos"][:, 2].copy()
+    e_start = dict(O.energy.items())
+    sim.advance(steps)
+    s = sim.state()
+    free = ~pk.sets["fixed"]
+    w_grav = float(pk.mass * cfg.gravity.g * np.sum(z0[free] - s["pos"][free, 2]))
+    v, w = s["vel"], s["angvel"]
+    kin = 0.5 * pk.mass * float(np.einsum("ij,ij->", v, v)) + 0.5 * sim.inertia * float(np.einsum("ij,ij->", w, w))
+    elastic = float(sim.law_coh.elasticEnergy())
+    yade_e = {k: float(v) for k, v in O.energy.items()}
+    dissipated = sim.dissipated["viscous"] + yade_e.get("nonviscDamp", 0.0) - e_start.get("nonviscDamp", 0.0)
+    return dict(mode=mode, steps=steps, n_particles=pk.n_particles, gravity_work=w_grav, kinetic=kin,
+                elastic=elastic, dissipated=dissipated, yade_energies=yade_e, dt=sim.dt)
+
+
+def hertz(d: float = 1.0, speed: float = 0.01, max_overlap: float = 0.01, restitution: float = 1.0) -> dict:
+    """Two unbonded spheres: quasi-static pressing (F vs overlap) and a free collision."""
+    out = dict(d=d)
+    cfg = config(f"particles.diameter={d}", f"contact.restitution={restitution}", "damping.mode=contact")
+    gap = 0.02 * d  # beyond the 1 % bonding distance: no bond
+    pos = np.array([[0.0, 0.0, 0.0], [d + gap, 0.0, 0.0]])
+    pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.block([0], "xyzXYZ")
+    sim.block([1], "xyzXYZ")
+    sim.set_velocities([1], (-speed, 0, 0))
+    deltas, forces = [], []
+    while True:
+        p = sim.state()["pos"]
+        delta = d - (p[1, 0] - p[0, 0])  # overlap at which this step evaluates the contact force
+        O.step()
+        if delta > 0:
+            deltas.append(delta)
+            forces.append(-sim.sum_force([0]))
+        if delta > max_overlap * d:
+            break
+    out.update(overlap=deltas, force=forces, young=cfg.contact.young, poisson=cfg.contact.poisson, R=0.5 * d)
+    return out
+
+
+def collision(d: float = 1.0, restitution: float = 0.5, impact_speed: float = 0.1) -> dict:
+    """A free sphere hits a fixed one head on: rebound speed over impact speed."""
+    cfg = config(f"particles.diameter={d}", f"contact.restitution={restitution}", "damping.mode=contact")
+    pos = np.array([[0.0, 0.0, 0.0], [d + 0.02 * d, 0.0, 0.0]])
+    pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.block([0], "xyzXYZ")
+    sim.set_velocities([1], (-impact_speed, 0, 0))
+    touched = False
+    while sim.time < 100 * d / impact_speed:
+        O.step()
+        p = sim.state()["pos"]
+        gap = p[1, 0] - p[0, 0] - d
+        if gap < 0:
+            touched = True
+        elif touched and gap > 0.001 * d:
+            break
+    v_after = float(sim.state()["vel"][1, 0])
+    return dict(d=d, restitution=restitution, impact_speed=impact_speed, rebound_speed=v_after,
+                measured_restitution=v_after / impact_speed)
+
+
+def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
+    """A free particle deep in water (no gravity) slows by drag: v(t) against exp(-C t/m)."""
+    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "bed.kind=none", "water.enabled=true",
+                             "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
+                             "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
+    pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.set_velocities([0], (v0, 0, 0))
+    C = cfg.drag.water * d * d
+    tau = pk.mass / C
+    ts, vs = [], []
+    while sim.time < 2 * tau:
+        sim.advance()
+        ts.append(sim.time)
+        vs.append(float(sim.state()["vel"][0, 0]))
+    ts, vs = np.array(ts), np.array(vs)
+    rate = -_linear_slope(ts, np.log(vs))
+    return dict(d=d, mass=pk.mass, coefficient=C, rate=rate, rate_expected=C / pk.mass, dt=sim.dt,
+                v_end=float(vs[-1]), t_end=float(ts[-1]))
+
+
+def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) -> dict:
+    """A particle released at rest deep in water (no drag) rises with g (rho_w/rho_i - 1)."""
+    cfg = load_config(None, [f"particles.diameter={d}", "bed.kind=none", "water.enabled=true", "drag.water=0",
+                             "drag.air=0", "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
+                             "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
+    pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    O = sim.O
+    v0 = float(sim.state()["vel"][0, 2])
+    t0 = sim.time
+    while sim.time < duration:
+        sim.advance()
+    acc = (float(sim.state()["vel"][0, 2]) - v0) / (sim.time - t0)
+    force = float(sim.O.forces.permF(0)[2])
+    return dict(d=d, acceleration=acc, g=cfg.gravity.g, rho_i=cfg.ice.density, rho_w=cfg.water.density,
+                perm_force=force, mass=pk.mass)
+
+
+def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, n: int = 61) -> dict:
+    """Drag coefficients YADE applies to unbonded particles stacked across the bed zone and waterline.
+
+    Each particle gets the same small velocity with gravity off; C = -F/v from
+    the force YADE's LinearDragEngines applied in one step.
+    """
+    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "bed.kind=flat", f"bed.z={bed_z}",
+                             f"bed.friction={friction}", "water.enabled=true", "water.sea_level=0",
+                             "fracture.enabled=false", "fracture.after_time=0", "damping.mode=contact",
+                             "run.duration=1", "run.output_interval=1"])
+    z = np.linspace(bed_z + 0.5 * d, 2 * d, n)
+    pos = np.column_stack([3 * d * np.arange(n), np.zeros(n), z])  # far apart: no contacts
+    pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.update_zones(force=True)
+    v = 1e-3
+    sim.set_velocities(range(n), (v, 0, 0))
+    O.step()
+    F = np.array([sim.sum_force([i], (1, 0, 0)) for i in range(n)])
+    p = sim.state()["pos"]
+    return dict(d=d, z=p[:, 2].tolist(), coefficient=(-F / v).tolist(), bed_z=bed_z, friction=friction,
+                air=cfg.drag.air * d * d, water=cfg.drag.water * d * d,
+                bed=cfg.drag.friction_scale * friction * d * d, levels=cfg.drag.levels,
+                waterline_width=cfg.drag.waterline_width * d, bed_zone=cfg.drag.bed_zone * d,
+                bed_transition=cfg.drag.bed_transition * d)
+
+
+def bond_pull(d: float = 1.0, rate: float = 1e-3, check_interval: int = 10) -> dict:
+    """One bond pulled apart along its axis: the strain at which YADE breaks it."""
+    cfg = config(f"particles.diameter={d}", "fracture.enabled=true", f"fracture.check_interval={check_interval}")
+    pos = np.array([[0.0, 0.0, 0.0], [d, 0.0, 0.0]])
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.block([0], "xyzXYZ")
+    sim.block([1], "xyzXYZ")
+    sim.enable_fracture()
+    sim.set_velocities([1], (rate * d, 0, 0))
+    last = 0.0
+    while sim.count_bonds() == 1 and sim.time < 10 * cfg.fracture.strain_threshold / rate:
+        last = float(sim.bond_strain()[0])
+        O.step()
+    return dict(d=d, strain_at_break=last, step_strain=rate * sim.dt, eps_c=cfg.fracture.strain_threshold,
+                broken=sim.count_bonds() == 0)
+
+
+def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_interval: int = 1,
+                stretch: float = 0.0) -> dict:
+    """One bond whose second particle spins at ``omega`` (bending or twisting): the angle at breakage.
+
+    ``stretch`` pre-strains the bond axially (eps) so that breakage needs
+    w theta = eps_c - eps.
+    """
+    cfg = config(f"particles.diameter={d}", "fracture.enabled=true", f"fracture.check_interval={check_interval}")
+    pos = np.array([[0.0, 0.0, 0.0], [d * (1.0 + stretch), 0.0, 0.0]])
+    pk = packing_from_positions(cfg, pos, bonds=np.array([[0, 1]]))
+    pk.length0[:] = d * (1.0 + stretch) if stretch == 0 else d
+    sim = _sim(cfg, pk)
+    O = sim.O
+    sim.block([0], "xyzXYZ")
+    sim.block([1], "xyzXYZ")
+    sim.enable_fracture()
+    V = sim.Vector3
+    w = (0.0, omega, 0.0) if mode == "bend" else (omega, 0.0, 0.0)
+    O.bodies[1].state.angVel = V(*w)
+    last_angle = 0.0
+    broken_by = None
+    while sim.time < 10 * cfg.fracture.strain_threshold / (cfg.fracture.bending_weight * omega):
+        O.step()
+        n = sim.check_breakage()
+        if n:
+            broken_by = "rule"
+            break
+        s = sim.state()
+        last_angle = float(ph.relative_rotation(s["ori"], pk.bonds)[0])
+    return dict(d=d, mode=mode, omega=omega, angle_at_break=last_angle, step_angle=omega * sim.dt * check_interval,
+                eps_c=cfg.fracture.strain_threshold, w=cfg.fracture.bending_weight, stretch=stretch,
+                strain=float(sim.bond_strain()[0]), broken=bool(sim.broken[0]), broken_by=broken_by)
+
+
+# --------------------------------------------------------------------------
+# registry and command line
+# --------------------------------------------------------------------------
+
+EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
+                                       collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate)}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("name", choices=sorted(EXPERIMENTS))
+    ap.add_argument("--params", default="{}", help="JSON object of keyword arguments")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    res = EXPERIMENTS[args.name](**json.loads(args.params))
+    res["wall_time_s"] = time.perf_counter() - t0
+    sys.stdout.write(json.dumps(res, default=_plain) + "\n")
+    sys.stdout.flush()
+    return 0
+
+
+def _plain(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
