@@ -634,7 +634,7 @@ def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_i
     cfg = config(f"particles.diameter={d}", "fracture.enabled=true", f"fracture.check_interval={check_interval}")
     pos = np.array([[0.0, 0.0, 0.0], [d * (1.0 + stretch), 0.0, 0.0]])
     pk = packing_from_positions(cfg, pos, bonds=np.array([[0, 1]]))
-    pk.length0[:] = d * (1.0 + stretch) if stretch == 0 else d
+    pk.length0[:] = d  # strain measured from the touching length: the bond starts stretched by ``stretch``
     sim = _sim(cfg, pk)
     O = sim.O
     sim.block([0], "xyzXYZ")
@@ -658,12 +658,26 @@ def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_i
                 strain=float(sim.bond_strain()[0]), broken=bool(sim.broken[0]), broken_by=broken_by)
 
 
+def scene_bonds(config_path: str = "configs/demo.toml", overrides=()) -> dict:
+    """Build a configured scene and compare YADE's bonds with glacier_setup's bond list."""
+    from glacier_setup.packing import build_packing
+
+    cfg = load_config(config_path, list(overrides))
+    pk = build_packing(cfg)
+    sim = _sim(cfg, pk)
+    yb = sim.yade_bond_pairs()
+    same = yb.shape == pk.bonds.shape and bool(np.all(yb == pk.bonds))
+    return dict(n_particles=pk.n_particles, n_bonds=pk.n_bonds, yade_bonds=int(len(yb)), identical=same,
+                n_bed_bodies=len(sim.bed_ids), dt=sim.dt, dt_critical=sim.dt_critical)
+
+
 # --------------------------------------------------------------------------
 # registry and command line
 # --------------------------------------------------------------------------
 
 EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
-                                       collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate)}
+                                       collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate,
+                                       scene_bonds)}
 
 
 def main(argv=None) -> int:

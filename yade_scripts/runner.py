@@ -191,14 +191,22 @@ class Run:
     def _schedule(self):
         cfg, dt = self.cfg, self.sim.dt
         self.n_total = max(1, int(round(cfg.run.duration / dt)))
-        self.frame_every = max(1, int(round(cfg.run.output_interval / dt)))
-        self.series_every = max(1, min(self.frame_every, int(round(cfg.series_interval / dt))))
+        # series at least as often as asked (floor); frames at the step nearest to k output_interval
+        self.series_every = max(1, int(math.floor(cfg.series_interval / dt + 1e-9)))
         self.health_every = max(1, min(self.series_every, 100))
         self.fracture_step = int(math.ceil(cfg.fracture.after_time / dt - 1e-9))
         p = self.pk.positions
         lo, hi = p.min(axis=0), p.max(axis=0)
         margin = max(0.5 * float(np.max(hi - lo)), 10 * self.pk.diameter)
         self.bounds = (lo - margin, hi + margin)
+
+    def next_frame_time(self) -> float:
+        """Nominal time of the next regular frame (frame k at k output_interval)."""
+        return self.frame_index * self.cfg.run.output_interval
+
+    def keep_last_good(self):
+        s = self.sim.state()
+        self.last_good = (self.sim.time, s["pos"].copy(), s["vel"].copy(), self.sim.broken.copy())
 
     def _attrs(self) -> dict:
         cfg = self.cfg
@@ -315,14 +323,13 @@ class Run:
                     self.wall_stepping += time.perf_counter() - t_step
                     if it % self.health_every == 0:
                         sim.health_check(*self.bounds)
-                        self.last_good = (sim.time, self.frame_arrays()) if it % self.frame_every == 0 else \
-                            self.last_good
+                        self.keep_last_good()
                     if it % self.series_every == 0:
                         self.sample_series()
-                    if it % self.frame_every == 0 or it == self.n_total:
+                    if sim.time >= self.next_frame_time() - 0.5 * sim.dt or it == self.n_total:
                         sim.reconcile_bonds()
                         sim.health_check(*self.bounds)
-                        self.last_good = (sim.time, self.frame_arrays())
+                        self.keep_last_good()
                         if it % self.series_every != 0:
                             self.sample_series()
                         self.write_frame()
@@ -339,7 +346,9 @@ class Run:
                 log.error(f"numerically unstable: {exc.reason}")
                 log.error(f"hint: {exc.hint}")
                 if self.last_good is not None:
-                    t_good, arrays = self.last_good
+                    t_good, pos, vel, broken = self.last_good
+                    arrays = dict(position=pos, velocity=vel,
+                                  bond_strain=ph.bond_strain(pos, self.pk.bonds, self.pk.length0), bond_broken=broken)
                     self.write_frame(kind="last_good", arrays=arrays, t=t_good)
                 self.manifest["failure"] = dict(reason=exc.reason, hint=exc.hint, step=sim.iter, time=sim.time)
             finally:
@@ -422,7 +431,7 @@ def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, 
                         dt_ratio_to_critical=sim.dt / sim.dt_critical)
     run.writer = RunWriter(out, run._attrs(), run._static())
     run.sample_series()
-    run.last_good = (sim.time, run.frame_arrays())
+    run.keep_last_good()
     run.write_frame()
     run.update_manifest()
     log.info(f"running {cfg.run.duration} s of simulated time (fracture after {cfg.fracture.after_time} s), "

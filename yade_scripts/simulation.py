@@ -332,11 +332,21 @@ class Simulation:
         self._state_iter = -1
 
     def block(self, ids, dofs: str) -> None:
-        """Block degrees of freedom ('xyzXYZ' letters) of particles ``ids``: velocities there stay as set."""
+        """Block degrees of freedom ('xyzXYZ' letters) of particles ``ids`` and zero their velocity there.
+
+        YADE keeps a blocked component's velocity constant: set it afterwards
+        (``set_velocities``) to prescribe a motion.
+        """
         ids = np.asarray(list(ids), dtype=np.int64)
+        mask = _dof_mask(dofs)
+        V = self.Vector3
         for i in ids:
-            self.O.bodies[int(i)].state.blockedDOFs = dofs
-        self.dof_free[ids] = _dof_mask(dofs)
+            st = self.O.bodies[int(i)].state
+            st.blockedDOFs = dofs
+            st.vel = V(*(float(v) * m for v, m in zip(st.vel, mask[:3])))
+            st.angVel = V(*(float(v) * m for v, m in zip(st.angVel, mask[3:])))
+        self.dof_free[ids] = mask
+        self._state_iter = -1
 
     def set_loads(self, ids, force) -> None:
         """Constant external forces (N) on particles ``ids`` (added to buoyancy)."""
