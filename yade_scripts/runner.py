@@ -267,6 +267,7 @@ class Run:
         tmp.mkdir()
         sim.O.save(str(tmp / "scene.yade"))
         np.savez(tmp / "python.npz", broken=sim.broken, broken_time=sim.broken_time, submerged=sim.submerged,
+                 touching=sim.touching,
                  drag_coef=sim.drag_coef, perm_force=sim.perm_force, loads=sim.loads,
                  fracture_on=np.array(sim.fracture_on), dissipated_viscous=np.array(sim.dissipated["viscous"]),
                  frame_index=np.array(self.frame_index), wall_stepping=np.array(self.wall_stepping),
@@ -289,8 +290,10 @@ class Run:
         sim = self.sim
         sim.broken[:] = npz["broken"]
         sim.broken_time[:] = npz["broken_time"]
+        sim.touching[:] = npz["touching"]
         sim.submerged[:] = npz["submerged"]
         sim.drag_coef[:] = npz["drag_coef"]
+        sim.rekey_drag_engines()
         sim.loads[:] = npz["loads"]
         sim.fracture_on = bool(npz["fracture_on"])
         sim.dissipated["viscous"] = float(npz["dissipated_viscous"])
@@ -452,6 +455,11 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
             raise RunError(f"{run_dir} is already complete; nothing to resume")
         raise RunError(f"{run_dir} has no checkpoint to resume from (status {m.get('status')!r})")
     meta = json.loads(ptr.read_text())
+    for stale in list(run_dir.glob(".*.tmp*")) + list((run_dir / "frames").glob(".*.tmp*")):
+        if stale.is_dir():
+            shutil.rmtree(stale, ignore_errors=True)
+        else:
+            stale.unlink(missing_ok=True)
     cfg = load_config(run_dir / "config.resolved.toml")
     packing, info = prepare(cfg)
     log = _logger(run_dir, quiet)

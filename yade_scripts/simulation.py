@@ -119,6 +119,7 @@ class Simulation:
         self.perm_force = np.zeros((self.N, 3))
         self.submerged = np.zeros(self.N)
         self.drag_coef = np.full(self.N, np.nan)
+        self.touching = np.zeros(M, dtype=bool)   # broken bonds whose particles touch (pair damping)
         self.dissipated = dict(viscous=0.0)
         self._state = None
         self._state_iter = -1
@@ -223,6 +224,21 @@ class Simulation:
                 self.drag_engines[float(e.nu * 6.0 * math.pi * self.R)] = e
         self.dt = float(O.dt)
         self.bed_ids = list(range(self.N, len(O.bodies)))
+
+    def rekey_drag_engines(self) -> None:
+        """After O.load: key the drag engines by the exact coefficients in ``drag_coef``.
+
+        The key recovered from an engine's nu (C = 6 pi nu R) can differ from
+        the original coefficient in the last bit; this maps it back so that
+        re-binning reuses the same engines exactly as the uninterrupted run.
+        """
+        exact = np.unique(self.drag_coef[np.isfinite(self.drag_coef)])
+        rekeyed = {}
+        for v, eng in self.drag_engines.items():
+            k = int(np.argmin(np.abs(exact - v))) if len(exact) else -1
+            key = float(exact[k]) if k >= 0 and abs(exact[k] - v) <= 1e-12 * max(abs(v), 1.0) else v
+            rekeyed[key] = eng
+        self.drag_engines = rekeyed
 
     def restore_perm_forces(self, perm_force: np.ndarray) -> None:
         """Re-apply permanent forces (buoyancy and loads) after O.load, which does not keep them."""
@@ -384,6 +400,8 @@ class Simulation:
                 self.viscous_damping()
             if it % zone_every == 0:
                 self.update_zones()
+                if viscous:
+                    self.update_touching()
             if self.fracture_on and it % check_every == 0:
                 self.check_breakage()
 
@@ -473,16 +491,20 @@ class Simulation:
         self.drag_coef = coef
 
     # ------------------------------------------------------------------ damping
-    def _damped_pairs(self) -> np.ndarray:
-        intact = ~self.broken
-        pairs = self.bonds[intact]
+    def update_touching(self) -> None:
+        """Recompute which broken bonds' particles touch (they keep the pair damping)."""
+        touching = np.zeros(len(self.bonds), dtype=bool)
         if self.broken.any():
             pos = self.state()["pos"]
-            b = self.bonds[self.broken]
-            dv = pos[b[:, 1]] - pos[b[:, 0]]
-            touching = np.einsum("ij,ij->i", dv, dv) < (self.pk.diameter ** 2)
-            pairs = np.vstack([pairs, b[touching]])
-        return pairs
+            k = np.flatnonzero(self.broken)
+            dv = pos[self.bonds[k, 1]] - pos[self.bonds[k, 0]]
+            touching[k] = np.einsum("ij,ij->i", dv, dv) < (self.pk.diameter ** 2)
+        if not np.array_equal(touching, self.touching):
+            self.touching = touching
+            self._laplacian = None
+
+    def _damped_pairs(self) -> np.ndarray:
+        return self.bonds[~self.broken | self.touching]
 
     def _build_laplacian(self):
         from scipy.sparse import coo_matrix
