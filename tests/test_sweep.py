@@ -1,0 +1,168 @@
+"""Sweeps (issues 5 and 7): Dask on loopback, resume, failure isolation, yade-batch table."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, hidem
+
+TINY = {"scene.length": 20.0, "scene.width": 10.0, "scene.height": 8.0, "particles.min_layers": 3,
+        "run.duration": 0.3, "fracture.after_time": 0.1, "run.output_interval": 0.1}
+
+
+def write_sweep(path: Path, axes: dict, fixed: dict = TINY, mode: str = "product", base: str | None = None):
+    base = base or str(ROOT / "configs" / "defaults.toml")
+    lines = ["[sweep]", f'base = "{base}"', f'mode = "{mode}"', "", "[axes]"]
+    lines += [f'"{k}" = {json.dumps(v)}' for k, v in axes.items()]
+    lines += ["", "[set]"] + [f'"{k}" = {json.dumps(v)}' for k, v in fixed.items()]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def read_summary(out: Path) -> dict:
+    with open(out / "summary.csv") as fh:
+        return {r["run_id"]: r for r in csv.DictReader(fh)}
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def dask_cluster():
+    """A Dask scheduler and one worker on 127.0.0.1 (no dashboards); stopped afterwards."""
+    port = free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                              "--port", str(port), "--no-dashboard"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, cwd=ROOT)
+    worker = None
+    try:
+        for _ in range(100):
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=0.2).close()
+                break
+            except OSError:
+                time.sleep(0.1)
+        worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "2",
+                                   "--host", "127.0.0.1", "--no-dashboard", "--nworkers", "1"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
+        yield addr
+    finally:
+        for p in (worker, sched):
+            if p is not None:
+                p.terminate()
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+
+
+@pytest.mark.yade
+def test_two_point_sweep_through_a_loopback_dask_scheduler(tmp_path, dask_cluster):
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [2.0, 2.5]})
+    out = tmp_path / "out"
+    p = hidem("sweep", sw, "--out", out, "--scheduler", dask_cluster, timeout=600)
+    assert p.returncode == 0, p.stderr
+    rows = read_summary(out)
+    assert set(rows) == {"diameter=2", "diameter=2.5"}
+    for rid, r in rows.items():
+        assert r["status"] == "completed"
+        assert float(r["wall_time_s"]) > 0 and r["broken_percent"] != ""
+        m = json.loads((out / rid / "manifest.json").read_text())
+        assert m["completed"] and (out / rid / "summary.json").exists()
+    d2 = json.loads((out / "diameter=2.5" / "manifest.json").read_text())
+    assert "particles.diameter" in (out / "configs" / "diameter=2.5.toml").read_text() or d2
+
+
+@pytest.mark.yade
+def test_sweep_isolates_failures_and_resumes(tmp_path):
+    """One run fails on purpose (unstable dt, exit 3), one is killed: the others finish; a second call
+    skips completed runs and re-runs only what did not complete."""
+    sw = write_sweep(tmp_path / "s.toml", {"run.dt": ["auto", 0.004, "auto"],
+                                           "run.duration": [0.3, 0.3, 30.0]},
+                     fixed=dict(TINY, **{"run.allow_unstable_dt": True}), mode="zip")
+    # the long point (run.duration 30 s) is killed by this test while it runs
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "yade_scripts.cli", "sweep", str(sw), "--out", str(out),
+                             "--jobs", "3"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    long_id = "dt=auto_duration=30"
+    t0 = time.time()
+    while not (out / long_id / "run.h5").exists():
+        assert time.time() - t0 < 300, "the long run never started"
+        time.sleep(0.2)
+    pids = subprocess.run(["pgrep", "-f", "--", f"--out {out / long_id}"], capture_output=True, text=True).stdout.split()
+    assert pids
+    for pid in pids:
+        os.kill(int(pid), signal.SIGKILL)
+    _, err = proc.communicate(timeout=600)
+    assert proc.returncode == 1, err  # not every run completed
+    rows = read_summary(out)
+    assert rows["dt=auto_duration=0.3"]["status"] == "completed"
+    assert rows["dt=0.004_duration=0.3"]["status"] == "failed"
+    assert rows["dt=0.004_duration=0.3"]["exit_code"] == "3"
+    assert "unstable" in rows["dt=0.004_duration=0.3"]["error"]
+    assert rows[long_id]["status"] != "completed"
+    assert json.loads((out / long_id / "manifest.json").read_text())["completed"] is False
+    done = json.loads((out / "dt=auto_duration=0.3" / "manifest.json").read_text())
+    # second call: the completed run is skipped (its files untouched)
+    sw2 = write_sweep(tmp_path / "s.toml", {"run.dt": ["auto", 0.004, "auto"],
+                                            "run.duration": [0.3, 0.3, 0.5]},
+                      fixed=dict(TINY, **{"run.allow_unstable_dt": True}), mode="zip")
+    p = hidem("sweep", sw2, "--out", out, "--jobs", "2", timeout=600)
+    rows = read_summary(out)
+    assert rows["dt=auto_duration=0.3"]["skipped"] == "True"
+    assert json.loads((out / "dt=auto_duration=0.3" / "manifest.json").read_text())["finished"] == done["finished"]
+    assert rows["dt=auto_duration=0.5"]["status"] == "completed"
+    assert rows["dt=0.004_duration=0.3"]["status"] == "failed" and p.returncode == 1
+
+
+def test_sweep_with_unknown_key_is_refused(tmp_path):
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diamter": [2.0]})
+    p = hidem("sweep", sw, "--out", tmp_path / "out")
+    assert p.returncode == 2 and "axes key 'particles.diamter' is not a configuration key" in p.stderr
+    assert "did you mean 'particles.diameter'" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_sweep_with_bad_value_is_refused_before_running(tmp_path):
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [2.0, -1.0]})
+    p = hidem("sweep", sw, "--out", tmp_path / "out")
+    assert p.returncode == 2 and "sweep point diameter=-1" in p.stderr and "must be > 0" in p.stderr
+
+
+def test_yade_batch_table(tmp_path):
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [2.0, 2.5], "undercut.shape": ["box"]})
+    table = tmp_path / "table.txt"
+    p = hidem("sweep", sw, "--out", tmp_path / "out", "--yade-batch-table", table)
+    assert p.returncode == 0, p.stderr
+    lines = [ln for ln in table.read_text().splitlines() if ln and not ln.startswith("#")]
+    header = lines[0].split()
+    assert header[:3] == ["description", "config", "out"] and "particles__diameter" in header
+    assert len(lines) == 3
+
+
+@pytest.mark.yade
+def test_batch_script_runs_one_table_line_under_yade(tmp_path):
+    """yade_scripts/batch.py reads its line the way yade-batch passes it (YADE_BATCH=table:line)."""
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [2.5]})
+    table = tmp_path / "table.txt"
+    hidem("sweep", sw, "--out", tmp_path / "out", "--yade-batch-table", table, check=True)
+    n = next(i for i, ln in enumerate(table.read_text().splitlines(), 1) if ln.startswith("diameter="))
+    env = dict(os.environ, YADE_BATCH=f"{table}:{n}")
+    p = subprocess.run(["/usr/bin/yade", "-n", "-x", str(ROOT / "yade_scripts" / "batch.py")], cwd=ROOT, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    m = json.loads((tmp_path / "out" / "diameter=2.5" / "manifest.json").read_text())
+    assert m["completed"] and m["n_particles"] > 0

@@ -1,0 +1,355 @@
+"""``hidem sweep``: parameter sweeps, one process per run, distributed with Dask.
+
+A sweep file (TOML)::
+
+    [sweep]
+    base = "../demo.toml"          # base configuration (relative to the sweep file)
+    mode = "product"               # "product" (every combination) | "zip" (axes side by side)
+    replicates = 1                 # runs per point; replicate k uses run.seed = base seed + k
+    [axes]                         # dotted config keys -> lists of values
+    "particles.diameter" = [12.0, 10.0]
+    [set]                          # fixed overrides for every run (optional)
+    "run.duration" = 15.0
+
+Every point's configuration is validated before anything runs (a typo in a
+key fails at once, naming the key). Each run is ``hidem run`` in its own
+process writing ``OUT/<run_id>/``; ``OUT/summary.csv`` gets one row per run
+(parameters, status, metrics from the post-processing summary, cost) and is
+rewritten atomically after every finished run.
+
+Resuming: a run whose manifest says completed is skipped; an interrupted run
+with a checkpoint continues with ``--resume``; anything else starts afresh. A
+failing run is recorded with its error and does not stop the others.
+
+Distribution: a Dask ``LocalCluster`` in this process (inproc transport, no
+network port, no dashboard) with ``--jobs`` concurrent runs, or any running scheduler via ``--scheduler``
+(e.g. started by dask-jobqueue on SLURM/PBS; the workers need the project and
+a shared file system). ``--yade-batch-table FILE`` writes the equivalent table
+for ``yade-batch FILE yade_scripts/batch.py`` instead.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import re
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+from glacier_setup.config import ConfigError, load_config, schema_keys
+
+from postprocess.runfolder import atomic_write_text
+
+SWEEP_KEYS = {"base", "mode", "replicates", "name"}
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+
+
+class SweepError(ConfigError):
+    """A sweep file that cannot be run as it is."""
+
+
+# --------------------------------------------------------------------------
+# reading and expanding
+# --------------------------------------------------------------------------
+
+def load_sweep(path: Path) -> dict:
+    """Read and check a sweep file; returns {base, mode, replicates, axes, fixed, name}."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SweepError(f"sweep file not found: {path}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(f"{path}: not valid TOML: {exc}") from None
+    errors = []
+    for sec in data:
+        if sec not in ("sweep", "axes", "set"):
+            errors.append(f"{path}: unknown section [{sec}] (allowed: [sweep], [axes], [set])")
+    sw = data.get("sweep", {})
+    for k in sw:
+        if k not in SWEEP_KEYS:
+            errors.append(f"{path}: unknown key sweep.{k} (allowed: {', '.join(sorted(SWEEP_KEYS))})")
+    base = sw.get("base")
+    if not isinstance(base, str) or not base:
+        errors.append(f"{path}: sweep.base must name the base configuration file")
+        base_path = None
+    else:
+        base_path = (path.parent / base).resolve()
+        if not base_path.is_file():
+            errors.append(f"{path}: sweep.base = {base!r}: file not found ({base_path})")
+    mode = sw.get("mode", "product")
+    if mode not in ("product", "zip"):
+        errors.append(f'{path}: sweep.mode = {mode!r}: must be "product" or "zip"')
+    reps = sw.get("replicates", 1)
+    if isinstance(reps, bool) or not isinstance(reps, int) or reps < 1:
+        errors.append(f"{path}: sweep.replicates = {reps!r}: must be an integer >= 1")
+    known = set(schema_keys())
+    axes = data.get("axes", {})
+    if not axes:
+        errors.append(f"{path}: [axes] is empty: nothing to sweep")
+    for k, v in axes.items():
+        if k not in known:
+            errors.append(f"{path}: axes key '{k}' is not a configuration key{_suggest(k, known)}")
+        if not isinstance(v, list) or not v:
+            errors.append(f"{path}: axes.'{k}' must be a non-empty list of values")
+    fixed = data.get("set", {})
+    for k in fixed:
+        if k not in known:
+            errors.append(f"{path}: set key '{k}' is not a configuration key{_suggest(k, known)}")
+    if mode == "zip" and axes and len({len(v) for v in axes.values() if isinstance(v, list)}) > 1:
+        errors.append(f"{path}: sweep.mode = \"zip\" needs axes of equal length, got "
+                      + ", ".join(f"{k}: {len(v)}" for k, v in axes.items()))
+    if errors:
+        raise SweepError(errors)
+    return dict(base=base_path, mode=mode, replicates=reps, axes=axes, fixed=fixed,
+                name=sw.get("name", path.stem))
+
+
+def _suggest(key: str, known) -> str:
+    import difflib
+
+    m = difflib.get_close_matches(key, sorted(known), n=1)
+    return f" (did you mean '{m[0]}'?)" if m else ""
+
+
+def _short(key: str, keys: list[str]) -> str:
+    name = key.split(".", 1)[1]
+    clash = sum(1 for k in keys if k.split(".", 1)[1] == name) > 1
+    return key.replace(".", "_") if clash else name
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        s = f"{v:g}"
+    elif isinstance(v, list):
+        s = "-".join(_fmt(x) for x in v) or "none"
+    else:
+        s = str(v)
+    return re.sub(r"[^A-Za-z0-9.+-]", "", s)
+
+
+def expand(sweep: dict) -> list[dict]:
+    """The sweep's points: [{run_id, overrides (dotted -> value), params, replicate}]."""
+    keys = list(sweep["axes"])
+    values = [sweep["axes"][k] for k in keys]
+    combos = list(zip(*values)) if sweep["mode"] == "zip" else list(itertools.product(*values))
+    base_cfg = load_config(sweep["base"], [], extra=dict(sweep["fixed"]))
+    points = []
+    for combo in combos:
+        for rep in range(sweep["replicates"]):
+            over = dict(sweep["fixed"])
+            over.update(dict(zip(keys, combo)))
+            if sweep["replicates"] > 1:
+                over["run.seed"] = base_cfg.run.seed + rep
+            rid = "_".join(f"{_short(k, keys)}={_fmt(v)}" for k, v in zip(keys, combo))
+            if sweep["replicates"] > 1:
+                rid += f"_r{rep}"
+            points.append(dict(run_id=rid, overrides=over, params=dict(zip(keys, combo)), replicate=rep))
+    ids = [p["run_id"] for p in points]
+    if len(set(ids)) != len(ids):
+        raise SweepError("two sweep points get the same run id; make the axis values distinct")
+    return points
+
+
+def validate_points(sweep: dict, points: list[dict]) -> list:
+    """Validate every point's configuration up front; returns the Config objects."""
+    cfgs, errors = [], []
+    for p in points:
+        try:
+            cfgs.append(load_config(sweep["base"], [], extra=p["overrides"]))
+        except ConfigError as exc:
+            errors.extend(f"sweep point {p['run_id']}: {e}" for e in exc.errors)
+    if errors:
+        raise SweepError(errors)
+    return cfgs
+
+
+# --------------------------------------------------------------------------
+# one run (executed on a Dask worker)
+# --------------------------------------------------------------------------
+
+def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: str) -> dict:
+    """Run (or resume) one sweep point in its own process; returns a result row (never raises)."""
+    run_dir = Path(run_dir)
+    t0 = time.time()
+    manifest = run_dir / "manifest.json"
+    status = _status(run_dir)
+    if status == "completed":
+        return dict(status="completed", exit_code=0, skipped=True, error="", elapsed_s=0.0)
+    if status == "resumable":
+        cmd = [hidem_python, "-m", "yade_scripts.cli", "run", "--resume", str(run_dir), "--quiet", "--no-progress"]
+    else:
+        cmd = [hidem_python, "-m", "yade_scripts.cli", "run", config_file, "--out", str(run_dir), "--force",
+               "--quiet", "--no-progress"]
+    try:
+        p = subprocess.run(cmd, cwd=project_root, capture_output=True, text=True)
+        code, err = p.returncode, p.stderr
+    except OSError as exc:
+        code, err = -1, str(exc)
+    row = dict(exit_code=code, skipped=False, elapsed_s=time.time() - t0,
+               error=" | ".join(err.strip().splitlines()[-3:]) if code != 0 else "")
+    row["status"] = _manifest_status(manifest) if manifest.exists() else ("failed" if code else "unknown")
+    if code != 0 and row["status"] in ("running", "building", "unknown"):
+        row["status"] = "failed"  # the process died without saying why (killed?)
+    if code != 0 and manifest.exists():
+        try:
+            fail = json.loads(manifest.read_text()).get("failure")
+        except ValueError:
+            fail = None
+        if fail:
+            row["error"] = f"numerically unstable: {fail['reason']}; {fail['hint']}"
+        elif not row["error"]:
+            row["error"] = f"exit code {code}" + (" (killed by a signal)" if code < 0 else "")
+    if code == 0 and row["status"] == "completed":
+        try:
+            from postprocess.post import summarize
+            from postprocess.runfolder import RunData
+
+            with RunData(run_dir) as rd:
+                summary = summarize(rd)
+            atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=2))
+        except Exception as exc:  # the run itself is fine; the row says what went wrong
+            row["error"] = f"post-processing failed: {exc}"
+    return row
+
+
+def _manifest_status(path: Path) -> str:
+    try:
+        return json.loads(path.read_text()).get("status", "unknown")
+    except (OSError, ValueError):
+        return "unknown"
+
+
+def _status(run_dir: Path) -> str:
+    m = run_dir / "manifest.json"
+    if not m.exists():
+        return "new"
+    try:
+        man = json.loads(m.read_text())
+    except ValueError:
+        return "new"
+    if man.get("completed"):
+        return "completed"
+    if (run_dir / "checkpoint.json").exists():
+        return "resumable"
+    return "restart"
+
+
+# --------------------------------------------------------------------------
+# the sweep
+# --------------------------------------------------------------------------
+
+METRICS = ("broken_percent", "broken_bonds", "kinetic_energy_drop_by_fracture", "max_crevasse_strain",
+           "crevasse_bonds", "furthest_upstream_crevasse_from_front", "surface_speed_median_m_per_day",
+           "n_particles", "n_bonds", "dt", "wall_time_s", "n_steps")
+
+
+def _row(point: dict, result: dict, run_dir: Path) -> dict:
+    row = dict(run_id=point["run_id"], replicate=point["replicate"])
+    row.update({k: json.dumps(v) if isinstance(v, list) else v for k, v in point["params"].items()})
+    row.update(status=result.get("status", "pending"), exit_code=result.get("exit_code", ""),
+               error=result.get("error", ""), skipped=result.get("skipped", ""))
+    summ = run_dir / "summary.json"
+    if summ.exists():
+        try:
+            s = json.loads(summ.read_text())
+            for k in METRICS:
+                row[k] = s.get(k, "")
+        except ValueError:
+            pass
+    return row
+
+
+def write_summary(out: Path, rows: list[dict]) -> None:
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=keys)
+    w.writeheader()
+    w.writerows(rows)
+    atomic_write_text(out / "summary.csv", buf.getvalue())
+
+
+def yade_batch_table(sweep: dict, points: list[dict], out_dir: Path) -> str:
+    """The yade-batch table: description, config file, output folder, one column per dotted key."""
+    keys = sorted({k for p in points for k in p["overrides"]})
+    cols = ["description", "config", "out"] + [k.replace(".", "__") for k in keys]
+    lines = ["# yade-batch table written by hidem sweep; run: yade-batch THIS_FILE yade_scripts/batch.py",
+             " ".join(cols)]
+    for p in points:
+        vals = [p["run_id"], repr(str(sweep["base"])), repr(str(out_dir / p["run_id"]))]
+        for k in keys:
+            v = p["overrides"].get(k, "*")
+            vals.append(v if v == "*" else repr(v).replace(" ", ""))
+        lines.append(" ".join(vals))
+    return "\n".join(lines) + "\n"
+
+
+def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None, batch_table: str | None = None,
+              dry_run: bool = False) -> int:  # noqa: C901
+    """Run a sweep file into ``out`` (see module docstring); returns 0 if every run completed, else 1."""
+    sweep = load_sweep(path)
+    points = expand(sweep)
+    cfgs = validate_points(sweep, points)
+    out = Path(out).resolve()
+    if batch_table:
+        Path(batch_table).write_text(yade_batch_table(sweep, points, out))
+        print(f"wrote yade-batch table {batch_table} ({len(points)} runs)")
+        return 0
+    if dry_run:
+        for p, c in zip(points, cfgs):
+            print(f"{p['run_id']}: {_status(out / p['run_id'])}")
+        return 0
+    out.mkdir(parents=True, exist_ok=True)
+    cfg_dir = out / "configs"
+    cfg_dir.mkdir(exist_ok=True)
+    for p, c in zip(points, cfgs):
+        atomic_write_text(cfg_dir / f"{p['run_id']}.toml", c.to_toml())
+    rows = {p["run_id"]: _row(p, dict(status=_status(out / p["run_id"])), out / p["run_id"]) for p in points}
+    write_summary(out, list(rows.values()))
+
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler:
+        client = Client(scheduler, timeout="30s")
+    else:
+        # in-process cluster: inproc:// transport (no network port at all), no dashboard; each task only
+        # waits on its own `hidem run` process, so threads are enough
+        cluster = LocalCluster(n_workers=1, threads_per_worker=max(1, jobs), processes=False, dashboard_address=None)
+        client = Client(cluster)
+    where = scheduler or f"a local Dask cluster ({max(1, jobs)} at once)"
+    print(f"sweep {sweep['name']}: {len(points)} runs on {where}", file=sys.stderr)
+    failed = 0
+    try:
+        futures = {}
+        for p in points:
+            f = client.submit(run_point, str(cfg_dir / f"{p['run_id']}.toml"), str(out / p["run_id"]), sys.executable,
+                              str(PROJECT_ROOT), key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
+            futures[f] = p
+        for fut in as_completed(futures):
+            p = futures[fut]
+            try:
+                res = fut.result()
+            except Exception as exc:  # a worker died: record it, go on
+                res = dict(status="failed", exit_code=-1, error=f"worker error: {exc}")
+            rows[p["run_id"]] = _row(p, res, out / p["run_id"])
+            write_summary(out, list(rows.values()))
+            if res.get("status") != "completed":
+                failed += 1
+            print(f"  {p['run_id']}: {res.get('status')}" + (f" ({res['error']})" if res.get("error") else ""),
+                  file=sys.stderr)
+    except KeyboardInterrupt:
+        print("sweep interrupted: runs in progress write checkpoints; call hidem sweep again to resume",
+              file=sys.stderr)
+        return 130
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    print(f"sweep {sweep['name']}: {len(points) - failed} of {len(points)} runs completed; summary: "
+          f"{out / 'summary.csv'}", file=sys.stderr)
+    return 0 if failed == 0 else 1
