@@ -151,6 +151,7 @@ class DampingCfg:
     mode: str = choice("viscous", "newton", "contact")
     pair_ratio: float = num("1", ge=0, le=2)
     newton: float = num("1", ge=0, lt=1)
+    interval: int = num("steps", ge=1, le=1000)
 
 
 @dataclass(frozen=True)
@@ -192,6 +193,7 @@ class FractureCfg:
     bending_weight: float = num("rad^-1", ge=0)
     rotation_measure: str = choice("angle", "max_component")
     check_interval: int = num("steps", ge=1)
+    max_overload: float = num("1", ge=0)
 
 
 @dataclass(frozen=True)
@@ -206,6 +208,7 @@ class RunCfg:
     seed: int = num("1", ge=0)
     checkpoint_interval: float = num("s", ge=0)
     max_speed: float = num("m s^-1", gt=0)
+    settle_ratio: float = num("1", ge=0)
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from conftest import ROOT, hidem
 
 # A 544-particle terminus (d = 20 m) that breaks bonds within seconds of simulated time.
 KILL = ["particles.diameter=20", "scene.length=300", "fracture.after_time=0.1", "run.output_interval=0.5",
-        "undercut.front_height=100", "undercut.front_depth=60"]
+        "undercut.front_height=100", "undercut.front_depth=60", "run.settle_ratio=0"]
 
 
 def sets(items):

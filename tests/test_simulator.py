@@ -14,7 +14,7 @@ from conftest import hidem, run_experiment
 pytestmark = pytest.mark.yade
 
 SMALL = ["scene.length=30", "scene.width=10", "scene.height=10", "run.duration=0.4", "fracture.after_time=0.2",
-         "run.output_interval=0.1", "particles.min_layers=3"]
+         "run.output_interval=0.1", "particles.min_layers=3", "run.settle_ratio=0"]
 
 
 def sets(*items):

@@ -16,7 +16,8 @@ import pytest
 from conftest import ROOT, hidem
 
 TINY = {"scene.length": 20.0, "scene.width": 10.0, "scene.height": 8.0, "particles.min_layers": 3,
-        "run.duration": 0.3, "fracture.after_time": 0.1, "run.output_interval": 0.1}
+        "run.duration": 0.3, "fracture.after_time": 0.1, "run.output_interval": 0.1,
+        "run.settle_ratio": 0.0}
 
 
 def write_sweep(path: Path, axes: dict, fixed: dict = TINY, mode: str = "product", base: str | None = None):

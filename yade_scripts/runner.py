@@ -200,6 +200,24 @@ class Run:
         margin = max(0.5 * float(np.max(hi - lo)), 10 * self.pk.diameter)
         self.bounds = (lo - margin, hi + margin)
 
+    def check_settled(self):
+        """The seed's protocol: kinetic energy fell by run.settle_ratio before fracture is allowed."""
+        ratio = self.cfg.run.settle_ratio
+        ke = np.asarray(self.series["kinetic_energy"])
+        if ratio <= 0 or len(ke) < 2:
+            return
+        now = self.sim.kinetic_energy()
+        drop = float(ke.max()) / now if now > 0 else float("inf")
+        self.manifest["kinetic_energy_drop_at_fracture"] = drop
+        if drop < ratio:
+            from .simulation import UnstableError
+
+            raise UnstableError(
+                f"the scene did not settle: kinetic energy fell only {drop:.3g} x from its peak by "
+                f"fracture.after_time = {self.cfg.fracture.after_time} s (run.settle_ratio = {ratio:g})",
+                "give more damping (damping.pair_ratio, drag) or a longer fracture.after_time; set "
+                "run.settle_ratio = 0 to skip this check", kind="did not settle")
+
     def next_frame_time(self) -> float:
         """Nominal time of the next regular frame (frame k at k output_interval)."""
         return self.frame_index * self.cfg.run.output_interval
@@ -254,6 +272,7 @@ class Run:
             self.manifest.update(n_steps=sim.iter, simulated_time=sim.time, wall_time_s=self.wall_stepping,
                                  broken_bonds=int(sim.broken.sum()),
                                  broken_percent=100.0 * float(sim.broken.sum()) / M,
+                                 max_overload=sim.max_overload,
                                  python_time_s=sim.timings["python"])
         write_manifest(self.dir, self.manifest)
 
@@ -319,6 +338,7 @@ class Run:
             try:
                 while sim.iter < self.n_total:
                     if frac_enabled and not sim.fracture_on and sim.iter >= self.fracture_step:
+                        self.check_settled()
                         sim.enable_fracture()
                     t_step = time.perf_counter()
                     sim.advance()
@@ -346,14 +366,15 @@ class Run:
                         self.write_checkpoint("interval")
             except self._unstable_type() as exc:
                 status, code = "failed", EXIT_UNSTABLE
-                log.error(f"numerically unstable: {exc.reason}")
+                log.error(f"{exc.kind}: {exc.reason}")
                 log.error(f"hint: {exc.hint}")
                 if self.last_good is not None:
                     t_good, pos, vel, broken = self.last_good
                     arrays = dict(position=pos, velocity=vel,
                                   bond_strain=ph.bond_strain(pos, self.pk.bonds, self.pk.length0), bond_broken=broken)
                     self.write_frame(kind="last_good", arrays=arrays, t=t_good)
-                self.manifest["failure"] = dict(reason=exc.reason, hint=exc.hint, step=sim.iter, time=sim.time)
+                self.manifest["failure"] = dict(kind=exc.kind, reason=exc.reason, hint=exc.hint, step=sim.iter,
+                                                time=sim.time)
             finally:
                 prog.close()
             if sig.received is not None and status == "completed":

@@ -47,12 +47,14 @@ def _dof_mask(dofs: str) -> np.ndarray:
 
 
 class UnstableError(RuntimeError):
-    """The simulation blew up (NaN, runaway speed, particles leaving the domain)."""
+    """The run cannot go on: it blew up (NaN, runaway speed, particles leaving the domain),
+    overloaded bonds between checks, or did not settle before fracture (``kind`` says which)."""
 
-    def __init__(self, reason: str, hint: str):
+    def __init__(self, reason: str, hint: str, kind: str = "numerically unstable"):
         self.reason = reason
         self.hint = hint
-        super().__init__(f"{reason}; {hint}")
+        self.kind = kind
+        super().__init__(f"{kind}: {reason}; {hint}")
 
 
 class Simulation:
@@ -115,6 +117,7 @@ class Simulation:
         self.broken = np.zeros(M, dtype=bool)
         self.broken_time = np.full(M, np.nan)
         self.fracture_on = False
+        self.max_overload = 0.0   # largest (eps + w theta) / eps_c of a bond broken by the combined rule
         self.loads = np.zeros((self.N, 3))
         self.perm_force = np.zeros((self.N, 3))
         self.submerged = np.zeros(self.N)
@@ -321,7 +324,8 @@ class Simulation:
         if self._state is not None and self._state_iter == it:
             return self._state
         t = time.perf_counter()
-        raw = np.array(self.w.Subdomain().getStateValuesFromIds(self.ids), dtype=float).reshape(self.N, 13)
+        vals = self.w.Subdomain().getStateValuesFromIds(self.ids)
+        raw = np.fromiter(vals, dtype=float, count=13 * self.N).reshape(self.N, 13)
         self._raw = raw
         self._state = dict(pos=raw[:, 0:3], vel=raw[:, 3:6], angvel=raw[:, 6:9],
                            ori=raw[:, [12, 9, 10, 11]])
@@ -391,13 +395,14 @@ class Simulation:
         """
         O = self.O
         viscous = self.cfg.damping.mode == "viscous"
+        damp_every = self.cfg.damping.interval
         zone_every = self.cfg.drag.update_interval
         check_every = self.cfg.fracture.check_interval
         for _ in range(n):
             O.step()
             it = O.iter
-            if viscous:
-                self.viscous_damping()
+            if viscous and it % damp_every == 0:
+                self.viscous_damping(damp_every)
             if it % zone_every == 0:
                 self.update_zones()
                 if viscous:
@@ -519,13 +524,14 @@ class Simulation:
         L = (diags(deg) - A).tocsr()
         self._laplacian = (L, float(deg.max()) if len(deg) else 0.0)
 
-    def viscous_damping(self) -> None:
+    def viscous_damping(self, steps: int = 1) -> None:
         """Seed eq. S1 pair damping: dv_i = -dt/m sum_j C'(v_i - v_j), likewise for spin.
 
-        Explicit update v <- v - (dt C'/m) L v with the graph Laplacian L of
-        bonded and touching pairs (momentum-conserving); split into n equal
-        sub-steps so that (dt C'/m) lambda_max(L) / n <= 1 (lambda_max <=
-        2 max degree), which keeps it stable for any damping ratio.
+        Explicit update v <- v - (s dt C'/m) L v with the graph Laplacian L of
+        bonded and touching pairs (momentum-conserving), applied once for the
+        last ``steps`` = s time steps (``damping.interval``); split into n
+        equal sub-steps so that (s dt C'/m) lambda_max(L) / n <= 1
+        (lambda_max <= 2 max degree), which keeps it stable for any ratio.
         """
         t = time.perf_counter()
         if self._laplacian is None:
@@ -533,8 +539,8 @@ class Simulation:
         L, degmax = self._laplacian
         s = self.state()
         vel, ang = s["vel"].copy(), s["angvel"].copy()
-        a = self.dt * self.c_pair / self.mass
-        b = self.dt * self.c_rot / self.inertia
+        a = steps * self.dt * self.c_pair / self.mass
+        b = steps * self.dt * self.c_rot / self.inertia
         free_v, free_w = self.dof_free[:, :3], self.dof_free[:, 3:]
         e0 = 0.5 * self.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * self.inertia * np.einsum("ij,ij->", ang, ang)
         for arr, coef, free in ((vel, a, free_v), (ang, b, free_w)):
@@ -579,6 +585,15 @@ class Simulation:
         load = ph.breakage_load(eps, rot, cfg.bending_weight)
         over = load >= cfg.strain_threshold
         cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
+        if over.any():
+            worst = float(load[over].max()) / cfg.strain_threshold
+            self.max_overload = max(self.max_overload, worst)
+            if cfg.max_overload > 0 and worst > cfg.max_overload:
+                raise UnstableError(
+                    f"a bond was loaded to {worst:.2f} x eps_c before the breakage check at t = {self.time:.6g} s "
+                    f"(step {self.iter}): fracture.check_interval = {cfg.check_interval} steps is too long",
+                    f"use a smaller fracture.check_interval (1 checks every step), or raise fracture.max_overload "
+                    f"= {cfg.max_overload}")
         O, CohFrictPhys = self.O, self.w.CohFrictPhys
         newly = []
         for k in intact[over]:

@@ -201,7 +201,7 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
         except ValueError:
             fail = None
         if fail:
-            row["error"] = f"numerically unstable: {fail['reason']}; {fail['hint']}"
+            row["error"] = f"{fail.get('kind', 'failed')}: {fail['reason']}; {fail['hint']}"
         elif not row["error"]:
             row["error"] = f"exit code {code}" + (" (killed by a signal)" if code < 0 else "")
     if code == 0 and row["status"] == "completed":
