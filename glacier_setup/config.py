@@ -97,10 +97,12 @@ class UndercutCfg:
     shape: str = choice("box", "wedge")
     front_depth: float = num("m", ge=0)
     front_height: float = num("m", ge=0)
+    front_base: float = num("m", ge=0)
     plume_y: tuple = num_list("m")
     plume_width: float = num("m", ge=0)
     plume_depth: float = num("m", ge=0)
     plume_height: float = num("m", ge=0)
+    plume_base: float = num("m", ge=0)
 
 
 @dataclass(frozen=True)
@@ -212,8 +214,16 @@ class RunCfg:
 
 
 @dataclass(frozen=True)
+class SettleCfg:
+    mode: str = choice("physical", "fast")
+    dt_safety: float = num("1", gt=0, le=1)
+    newton: float = num("1", ge=0, lt=1)
+
+
+@dataclass(frozen=True)
 class BoundaryCfg:
     fix_upstream: float = num("m", ge=0)
+    upstream_dofs: str = field(metadata=dict(pattern="xyzXYZ"))
     lateral: str = choice("free", "slip", "fixed")
 
 
@@ -242,6 +252,7 @@ class Config:
     bed: BedCfg
     fracture: FractureCfg
     run: RunCfg
+    settle: SettleCfg
     boundary: BoundaryCfg
     output: OutputCfg
 
@@ -419,6 +430,12 @@ def _check_value(key: str, value: Any, hint: Any, meta: dict, where: str) -> tup
         if not isinstance(value, bool):
             return None, bad("must be true or false")
         return value, []
+    elif hint is str and meta.get("pattern"):
+        if not isinstance(value, str) or not value or any(c not in meta["pattern"] for c in value) \
+                or len(set(value)) != len(value):
+            return None, bad(f"must be a non-empty set of the letters {meta['pattern']} "
+                             "(x y z: translations, X Y Z: rotations)")
+        return value, []
     elif hint is str:
         if not isinstance(value, str):
             return None, bad("must be a string" + (f": one of {', '.join(map(_fmt, meta['choices']))}" if meta.get("choices") else ""))
@@ -531,16 +548,16 @@ def consistency_errors(cfg: Config, origins: dict | None = None) -> list[str]:
             e.append("undercut.front_depth > 0 needs undercut.front_height > 0 (the notch's height above the bed)")
         if u.front_depth >= cfg.scene.length:
             e.append(f"undercut.front_depth = {u.front_depth} m reaches the upstream edge (scene.length = {cfg.scene.length} m)")
-        if u.front_height >= t.front_thickness and u.front_depth > 0:
-            e.append(f"undercut.front_height = {u.front_height} m cuts through the whole front "
-                     f"(terminus.front_thickness = {t.front_thickness} m)")
+        if u.front_base + u.front_height >= t.front_thickness and u.front_depth > 0:
+            e.append(f"undercut.front_base + front_height = {u.front_base + u.front_height} m cuts through the whole "
+                     f"front (terminus.front_thickness = {t.front_thickness} m)")
         if u.plume_y and (u.plume_width <= 0 or u.plume_depth <= 0 or u.plume_height <= 0):
             e.append("undercut.plume_y is set: plume_width, plume_depth and plume_height must all be > 0")
         for y in u.plume_y:
             if not (0 <= y <= cfg.scene.width):
                 e.append(f"undercut.plume_y entry {y} m lies outside the domain 0..scene.width = {cfg.scene.width} m")
-        if u.plume_height >= t.front_thickness and u.plume_y:
-            e.append(f"undercut.plume_height = {u.plume_height} m cuts through the whole front")
+        if u.plume_base + u.plume_height >= t.front_thickness and u.plume_y:
+            e.append(f"undercut.plume_base + plume_height = {u.plume_base + u.plume_height} m cuts through the whole front")
         if t.groove_depth > 0 and t.groove_width > t.groove_spacing:
             e.append(f"terminus.groove_width = {t.groove_width} m exceeds terminus.groove_spacing = {t.groove_spacing} m")
     if cfg.boundary.fix_upstream >= _domain_length(cfg):

@@ -25,8 +25,9 @@ class Notch:
     """An undercut: ice removed near the front x = front_x.
 
     A point (x, y, z) is inside when ``front_x - depth_at(z) < x``,
-    ``bed_front <= z < bed_front + height`` (``bed_front`` the bed elevation at
-    the front) and, for a local plume, ``|y - y_centre| < width / 2``.
+    ``z0 <= z < z0 + height`` with z0 = ``bed_front + base`` (``bed_front`` the
+    bed elevation at the front, ``base`` the notch's height above it) and, for
+    a local plume, ``|y - y_centre| < width / 2``.
     ``shape`` "box": depth is constant; "wedge": the depth falls linearly from
     ``depth`` at the bed to 0 at the top of the notch.
     """
@@ -38,10 +39,11 @@ class Notch:
     shape: str = "box"
     y_centre: float | None = None
     width: float | None = None
+    base: float = 0.0
 
     def contains(self, pts: np.ndarray) -> np.ndarray:
         x, y, z = pts[:, 0], pts[:, 1], pts[:, 2]
-        rel = (z - self.bed_front) / self.height
+        rel = (z - self.bed_front - self.base) / self.height
         inside_z = (rel >= 0) & (rel < 1)
         depth = self.depth * (1.0 - rel) if self.shape == "wedge" else np.full_like(z, self.depth)
         inside = inside_z & (x > self.front_x - depth)
@@ -152,9 +154,10 @@ def undercut_notches(cfg: Config, front_x: float, bed_front: float) -> list[Notc
     u = cfg.undercut
     notches = []
     if u.front_depth > 0:
-        notches.append(Notch(front_x, bed_front, u.front_depth, u.front_height, u.shape))
+        notches.append(Notch(front_x, bed_front, u.front_depth, u.front_height, u.shape, base=u.front_base))
     for yc in u.plume_y:
-        notches.append(Notch(front_x, bed_front, u.plume_depth, u.plume_height, u.shape, yc, u.plume_width))
+        notches.append(Notch(front_x, bed_front, u.plume_depth, u.plume_height, u.shape, yc, u.plume_width,
+                             base=u.plume_base))
     return notches
 
 

@@ -321,9 +321,18 @@ class DragProfile:
 # Breakage (seed eq. S2)
 # --------------------------------------------------------------------------
 
-def bond_strain(pos: np.ndarray, pairs: np.ndarray, length0: np.ndarray) -> np.ndarray:
-    """Axial strain eps = (|x_j - x_i| - L0) / L0 of every bond (1), positive in tension."""
+def bond_vectors(pos: np.ndarray, pairs: np.ndarray, box=None) -> np.ndarray:
+    """x_j - x_i of every bond (m); with an orthogonal periodic ``box`` (3,), the nearest image."""
     d = pos[pairs[:, 1]] - pos[pairs[:, 0]]
+    if box is not None:
+        box = np.asarray(box, dtype=float)
+        d -= np.round(d / box) * box
+    return d
+
+
+def bond_strain(pos: np.ndarray, pairs: np.ndarray, length0: np.ndarray, box=None) -> np.ndarray:
+    """Axial strain eps = (|x_j - x_i| - L0) / L0 of every bond (1), positive in tension."""
+    d = bond_vectors(pos, pairs, box)
     return np.sqrt(np.einsum("ij,ij->i", d, d)) / length0 - 1.0
 
 

@@ -144,6 +144,8 @@ def _plan_axes(ax, rd: RunData, pos: np.ndarray):
 
 
 def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, title=None) -> None:
+    """Plan view of crevasse bonds (above sea level, strain > threshold) coloured by strain, broken
+    bonds marked; with its own figure also a side view (x-z) of where bonds broke."""
     plt = _plt()
     from matplotlib.collections import LineCollection
 
@@ -152,13 +154,18 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
     pos, strain, broken = last["position"], last["bond_strain"], last["bond_broken"]
     pairs = rd.pairs
     sea = float(a["sea_level"])
-    crev = mt.crevasse_bonds(pos, pairs, strain, sea, threshold, bool(a.get("water_enabled", True)))
+    water = bool(a.get("water_enabled", True))
+    crev = mt.crevasse_bonds(pos, pairs, strain, sea, threshold, water)
     own = ax is None
     if own:
-        fig, ax = plt.subplots(figsize=(8, 4.8), constrained_layout=True)
-    above = pos[:, 2] > sea if a.get("water_enabled", True) else np.ones(len(pos), bool)
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 7.5), constrained_layout=True,
+                                      gridspec_kw=dict(height_ratios=[1, 1.2]))
+    above = pos[:, 2] > sea if water else np.ones(len(pos), bool)
     ax.scatter(pos[above, 0], pos[above, 1], s=2, c="0.85", lw=0, zorder=1)
     pct = 100.0 * broken.mean() if len(broken) else 0.0
+    mid = 0.5 * (pos[pairs[:, 0]] + pos[pairs[:, 1]])
+    bb = np.flatnonzero(broken)
+    bb_above = bb[mid[bb, 2] > sea] if water else bb
     if len(crev):
         seg = np.stack([pos[pairs[crev, 0], :2], pos[pairs[crev, 1], :2]], axis=1)
         vmax = max(float(np.percentile(strain[crev], 98)), threshold * 1.5)
@@ -168,12 +175,32 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
         cb = ax.figure.colorbar(lc, ax=ax, shrink=0.8)
         cb.set_label("bond strain (1)")
     else:
-        ax.text(0.5, 0.5, f"no bond above sea level with strain > {threshold:g}", transform=ax.transAxes,
-                ha="center", va="center", color="0.3")
+        ax.text(0.5, 0.92, f"no bond above sea level with strain > {threshold:g}", transform=ax.transAxes,
+                ha="center", va="top", color="0.3", fontsize=9)
+    if len(bb_above):
+        ax.plot(mid[bb_above, 0], mid[bb_above, 1], "x", color="k", ms=4, mew=0.8, zorder=3,
+                label=f"broken bonds above sea level ({len(bb_above)})")
+        ax.legend(loc="lower left", fontsize=8)
     _plan_axes(ax, rd, pos)
     ax.set_title(title or f"Crevasses (strain > {threshold:g}, above sea level) at t = {last['time']:.1f} s\n"
                  f"broken bonds: {pct:.2f} % of {len(broken)}")
     if own:
+        ax2.scatter(pos[:, 0], pos[:, 2], s=2, c="0.85", lw=0, zorder=1)
+        if len(bb):
+            sc = ax2.scatter(mid[bb, 0], mid[bb, 2], c=rd.broken_time[bb], s=10, marker="x", cmap="viridis",
+                             zorder=3, lw=0.8)
+            cb2 = fig.colorbar(sc, ax=ax2, shrink=0.8)
+            cb2.set_label("time the bond broke (s)")
+        if water:
+            ax2.axhline(sea, color="tab:blue", lw=1.0)
+            ax2.text(pos[:, 0].min(), sea, " sea level", color="tab:blue", va="bottom", fontsize=8)
+        front = float(a.get("front_x", np.nan))
+        if np.isfinite(front):
+            ax2.axvline(front, color="k", lw=1.0, ls="--")
+        ax2.set_xlabel("x, along flow (m)")
+        ax2.set_ylabel("z (m)")
+        ax2.set_aspect("equal")
+        ax2.set_title(f"Side view: where bonds broke ({len(bb)} of {len(broken)})")
         fig.savefig(path, dpi=130)
         plt.close(fig)
 

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import run_experiment
+from glacier_setup import theory
 from glacier_setup.physics import affine_moduli, hertz_force
 
 pytestmark = pytest.mark.yade
@@ -92,8 +93,7 @@ def test_bar_wave_speed():
     across; arrival = mean slice velocity reaching v0/2 at six gauges.
     """
     r = run_experiment("wave", length=160, section=6)
-    c0 = math.sqrt(E_TARGET / RHO)
-    assert r["speed"] == pytest.approx(c0, rel=0.05)
+    assert r["speed"] == pytest.approx(theory.bar_speed(E_TARGET, RHO), rel=0.05)
 
 
 # ---------------------------------------------------------------- 3. floating block
@@ -111,7 +111,7 @@ def test_floating_block_freeboard(floating):
     (< 1 % of d) and at rest after settling under water drag.
     """
     f = floating
-    assert abs(f["freeboard"] - (1 - RHO / RHO_W) * f["H_eff"]) < f["layer_spacing"]
+    assert abs(f["freeboard"] - theory.freeboard_fraction(RHO, RHO_W) * f["H_eff"]) < f["layer_spacing"]
     assert f["horizontal_drift"] < 0.01 * f["d"]
     assert f["residual_speed"] < 1e-3
 
@@ -122,7 +122,7 @@ def test_floating_block_heave_period(floating):
     Source: physics reference 3.1 (hydrostatic spring rho_w g A against mass rho_i H A).
     """
     f = floating
-    T = 2 * math.pi * math.sqrt(RHO * f["H_eff"] / (RHO_W * G))
+    T = theory.heave_period(f["H_eff"], RHO, RHO_W, G)
     assert f["heave_extrema"] >= 3
     assert f["heave_period"] == pytest.approx(T, rel=0.10)
 
@@ -130,20 +130,11 @@ def test_floating_block_heave_period(floating):
 # ---------------------------------------------------------------- 4. beam bending
 
 def euler_bernoulli_tip(r: dict, plane_strain: bool) -> float:
-    """delta = P L^3 / (3 E' I) + P L / (kappa G A), I of the layered section.
-
-    E' = E / (1 - nu_xy^2) for a plate strip (plane strain), G = G_xz of the
-    lattice (affine, 0.402 GPa), kappa = 5/6. The section is n discrete layers
-    h apart: I = W h^3 n (n^2 - 1) / 12.
-    """
-    nu = affine_moduli("hcp", 0.6236 ** 2)["nu_xy"]
-    E = E_TARGET / (1 - nu ** 2) if plane_strain else E_TARGET
-    n, h = r["n_layers"], r["depth_eff"] / r["n_layers"]
-    W = r["width_eff"]
-    I = W * h ** 3 * n * (n ** 2 - 1) / 12
-    A = W * r["depth_eff"]
-    L, P = r["span_length"], r["load"]
-    return P * L ** 3 / (3 * E * I) + P * L / (5 / 6 * 0.402e9 * A)
+    """theory.cantilever_tip_deflection for an experiment's beam (G = lattice G_xz, affine)."""
+    nu = affine_moduli("hcp", theory.BEAM_WIDTH ** 2)["nu_xy"] if plane_strain else None
+    return theory.cantilever_tip_deflection(r["load"], r["span_length"], r["width_eff"], r["n_layers"],
+                                            r["depth_eff"] / r["n_layers"], E_TARGET,
+                                            theory.lattice_shear_modulus_xz() * E_TARGET, nu)
 
 
 @pytest.mark.slow
@@ -160,32 +151,16 @@ def test_cantilever_tip_deflection():
 
 # ---------------------------------------------------------------- 5. strength
 
-def predicted_failure_stress(lattice: str) -> float:
-    """sigma_f = E eps_c / max_b (n_x^2 - nu_xy n_y^2 - nu_xz n_z^2).
-
-    Under uniaxial stress sigma along x the affine strain is diag(1, -nu_xy,
-    -nu_xz) sigma/E; bond b (unit vector n) stretches by n.eps.n, so the first
-    bond reaches eps_c at the stress above (seed eq. S2 without rotations).
-    HCP rows along x: the max is 1 (sigma_f = E eps_c = 0.3 MPa); FCC cube
-    axes: (1 - nu)/2 (sigma_f ~ 2.4 E eps_c).
-    """
-    from glacier_setup.lattice import neighbour_vectors
-
-    m = affine_moduli(lattice, 0.6236 ** 2)
-    worst = max(float(np.max(nb[:, 0] ** 2 - m["nu_xy"] * nb[:, 1] ** 2 - m["nu_xz"] * nb[:, 2] ** 2))
-                for nb in neighbour_vectors(lattice))
-    return E_TARGET * 3e-4 / worst
-
-
 @pytest.mark.parametrize("lattice,reps", [("hcp", [8, 4, 3]), ("fcc", [4, 4, 4])])
 def test_tensile_strength_of_the_lattice(lattice, reps):
     """Slow uniaxial tension fails at the stress predicted from lattice geometry and eps_c, within 10 %.
 
     Bulk lattice (periodic cell, lateral stresses kept ~0), strain rate 1e-3/s
-    (quasi-static). Prediction: see predicted_failure_stress.
+    (quasi-static). Prediction: theory.lattice_failure_stress (0.3 MPa for HCP rows
+    along x, ~0.73 MPa for FCC cube axes).
     """
     r = run_experiment("tension_periodic", lattice=lattice, reps=reps, strain_rate=1e-3)
-    assert r["peak_stress"] == pytest.approx(predicted_failure_stress(lattice), rel=0.10)
+    assert r["peak_stress"] == pytest.approx(theory.lattice_failure_stress(E_TARGET, 3e-4, lattice), rel=0.10)
     assert r["lateral_stress_at_peak"] < 0.01 * r["peak_stress"]
     assert r["broken_at_end"] > 0
 
@@ -245,7 +220,7 @@ def test_drag_decay_in_water():
     r = run_experiment("drag_decay", d=2.0)
     C = 1.0e3 * 2.0 ** 2
     m = RHO * 2.0 ** 3 / math.sqrt(2)
-    assert r["rate"] == pytest.approx(C / m, rel=0.02)
+    assert r["rate"] == pytest.approx(theory.drag_decay_rate(C, m), rel=0.02)
 
 
 def test_submerged_particle_rises_with_buoyant_acceleration():
@@ -254,7 +229,7 @@ def test_submerged_particle_rises_with_buoyant_acceleration():
     Seed eq. S1: F_b = (rho_i - rho_w) g V with V = m / rho_i.
     """
     r = run_experiment("buoyancy_rise")
-    assert r["acceleration"] == pytest.approx(G * (RHO_W / RHO - 1), rel=0.01)
+    assert r["acceleration"] == pytest.approx(theory.buoyant_acceleration(RHO, RHO_W, G), rel=0.01)
 
 
 def test_drag_profile_across_bed_zone_and_waterline():
@@ -300,3 +275,51 @@ def test_energy_balance(mode):
         assert r["dissipated"] == 0.0
     else:
         assert r["dissipated"] > 0.1 * r["gravity_work"]
+
+
+# ---------------------------------------------------------------- 9. stability
+
+@pytest.mark.slow
+def test_automatic_step_is_stable_for_1e5_steps():
+    """At run.dt = "auto" (0.5 x critical) a block with the full physics runs 1e5 steps without blowing up."""
+    r = run_experiment("long_stability", steps=100000)
+    assert r["stable"], r["reason"]
+    assert r["steps"] >= 100000
+    assert r["max_speed"] < 1.0  # a block settling on its bed: no runaway
+
+
+@pytest.mark.slow
+def test_halving_the_step_changes_the_deflection_by_under_1_percent():
+    """The static tip deflection of a cantilever strip at dt_auto and dt_auto / 2 agree within 1 %."""
+    a = run_experiment("cantilever", periodic_width=True, width=2, depth=4, span=32, load=5e4)
+    b = run_experiment("cantilever", periodic_width=True, width=2, depth=4, span=32, load=5e4, dt_factor=0.5)
+    assert b["dt"] == pytest.approx(0.5 * a["dt"])
+    assert b["deflection"] == pytest.approx(a["deflection"], rel=0.01)
+
+
+# ---------------------------------------------------------------- 10. resolution
+
+@pytest.mark.slow
+def test_beam_converges_to_beam_theory_with_particle_size():
+    """The same 32 m x 4 m plate strip at d = 1, 0.7, 0.5 m: the error against Euler-Bernoulli shrinks.
+
+    Fewer particle layers make the surface layers (with fewer bonds) a larger
+    share of the section; the deflection approaches beam theory as d falls.
+    """
+    errs = []
+    for d in (1.0, 0.7, 0.5):
+        r = run_experiment("cantilever", d=d, periodic_width=True, width=2, depth=int(round(4.0 / (0.8165 * d))),
+                           span=int(round(32.0 / d)), load=5e4 * d)
+        errs.append(r["deflection"] / euler_bernoulli_tip(r, True) - 1)
+    assert abs(errs[-1]) < abs(errs[0])
+    assert abs(errs[-1]) < 0.10
+
+
+@pytest.mark.slow
+def test_notched_plate_strength_scales_as_inverse_sqrt_of_particle_size():
+    """Fracture toughness grows as sqrt(d) at fixed eps_c (physics reference 3.8): with the same notched
+    plate, halving d lowers the failure stress by ~sqrt(2) (within 15 %)."""
+    big = run_experiment("notched_plate", d=2.0)
+    small = run_experiment("notched_plate", d=1.0)
+    ratio = big["peak_stress"] / small["peak_stress"]
+    assert ratio == pytest.approx(math.sqrt(2.0), rel=0.15)

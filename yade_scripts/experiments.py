@@ -658,6 +658,106 @@ def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_i
                 strain=float(sim.bond_strain()[0]), broken=bool(sim.broken[0]), broken_by=broken_by)
 
 
+def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, notch: float = 4.0,
+                  periods: int = 2, strain_rate: float = 5e-4) -> dict:
+    """A plate strip (periodic across y: plane strain) with an edge notch, pulled along x to failure.
+
+    The notch is a cut of depth ``notch`` down from the top face at mid-length:
+    every bond crossing the plane x = L/2 above z = H - a is removed before
+    loading. The end columns are held along x (free laterally) and pulled apart
+    at ``strain_rate``; the peak reaction over the cross-section gives the
+    failure stress sigma_f. LEFM: sigma_f Y sqrt(pi a) = K_c, which for HiDEM
+    grows as sqrt(d) at fixed eps_c.
+    """
+    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "water.enabled=false", "drag.air=0",
+                             "bed.kind=none", "fracture.enabled=true", "fracture.after_time=0",
+                             "damping.mode=viscous", "damping.pair_ratio=0.5", "fracture.check_interval=1",
+                             "run.duration=100", "run.output_interval=1"])
+    Wy = periods * math.sqrt(3) * d
+    margin = 4 * d
+    box = np.array([length + 2 * margin, Wy, height + 2 * margin])
+    R = 0.5 * d
+    pos = fill_columns("hcp", d, margin + R, margin + length - R + 0.5 * d, 0.25 * d, Wy - 1e-6 * d, margin + R,
+                       lambda xy: (np.full(len(xy), margin + R), np.full(len(xy), margin + height - R + 1e-6 * d),
+                                   np.ones(len(xy), bool)))
+    pk = packing_from_positions(cfg, pos, boxsize=box)
+    x, z = pos[:, 0], pos[:, 2]
+    xc = margin + 0.5 * length + 0.25 * d  # off the lattice sites, so every row is cut
+    ztop = z.max() + 0.5 * LAYER_SPACING["hcp"] * d
+    i, j = pk.bonds[:, 0], pk.bonds[:, 1]
+    crosses = ((x[i] - xc) * (x[j] - xc) < 0) & (np.minimum(z[i], z[j]) > ztop - notch)
+    sim = _sim(cfg, pk, periodic_cell=box)
+    O = sim.O
+    for k in np.flatnonzero(crosses):
+        O.interactions.erase(int(pk.bonds[k, 0]), int(pk.bonds[k, 1]))
+    sim.broken[crosses] = True
+    sim._laplacian = None
+    lo = np.flatnonzero(x < x.min() + 0.75 * d)
+    hi = np.flatnonzero(x > x.max() - 0.75 * d)
+    sim.block(lo, "x")
+    sim.block(hi, "x")
+    span = x.max() - x.min() - 0.5 * d
+    sim.set_velocities(hi, (strain_rate * span, 0, 0))
+    sim.enable_fracture()
+    area = Wy * (len(np.unique(np.round(z / (0.25 * LAYER_SPACING["hcp"] * d)))) * LAYER_SPACING["hcp"] * d)
+    forces, eps = [], []
+    n_cut = int(crosses.sum())
+    peak_seen = 0.0
+    while True:
+        sim.advance()
+        if sim.iter % 5 == 0:
+            f = sim.sum_force(lo)
+            forces.append(f)
+            eps.append(sim.time * strain_rate)
+            peak_seen = max(peak_seen, f)
+            if peak_seen > 0 and f < 0.5 * peak_seen and int(sim.broken.sum()) > n_cut:
+                break
+            if eps[-1] > 5 * cfg.fracture.strain_threshold:
+                break
+    forces = np.array(forces)
+    k = int(np.argmax(forces))
+    curve = [(float(e), float(f / area)) for e, f in zip(eps[::max(1, len(eps) // 12)], forces[::max(1, len(eps) // 12)])]
+    return dict(d=d, length=length, height=height, notch=notch, n_particles=pk.n_particles, cut_bonds=n_cut,
+                curve=curve,
+                peak_stress=float(forces[k] / area), strain_at_peak=float(eps[k]), area=area,
+                beam_modulus=sim.stiff.beam_modulus, young=cfg.ice.young, eps_c=cfg.fracture.strain_threshold,
+                broken_at_end=int(sim.broken.sum()) - n_cut)
+
+
+def long_stability(steps: int = 100000, d: float = 2.0) -> dict:
+    """A small block on a flat bed, half in water, at the automatic step for ``steps`` steps.
+
+    Full default physics (gravity, buoyancy, drag, viscous damping, breakage).
+    Returns the largest speed and kinetic energy seen and whether the health
+    checks (NaN, runaway speed, leaving the domain) stayed quiet.
+    """
+    cfg = load_config(None, [f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
+                             "water.sea_level=5", "bed.kind=flat", "bed.z=0", "fracture.after_time=0",
+                             "run.duration=1000", "particles.min_layers=3"])
+    from glacier_setup.packing import build_packing
+
+    pk = build_packing(cfg)
+    sim = _sim(cfg, pk)
+    sim.enable_fracture()
+    lo, hi = pk.positions.min(axis=0) - 20, pk.positions.max(axis=0) + 20
+    vmax, kemax, ok = 0.0, 0.0, True
+    reason = ""
+    from .simulation import UnstableError
+
+    try:
+        for k in range(steps // 100):
+            sim.advance(100)
+            sim.health_check(lo, hi)
+            v = sim.state()["vel"]
+            vmax = max(vmax, float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v)))))
+            kemax = max(kemax, sim.kinetic_energy())
+    except UnstableError as exc:
+        ok, reason = False, str(exc)
+    return dict(steps=sim.iter, n_particles=pk.n_particles, dt=sim.dt, dt_critical=sim.dt_critical, stable=ok,
+                reason=reason, max_speed=vmax, max_kinetic_energy=kemax, final_kinetic_energy=sim.kinetic_energy(),
+                broken=int(sim.broken.sum()))
+
+
 def scene_bonds(config_path: str = "configs/demo.toml", overrides=()) -> dict:
     """Build a configured scene and compare YADE's bonds with glacier_setup's bond list."""
     from glacier_setup.packing import build_packing
@@ -677,7 +777,7 @@ def scene_bonds(config_path: str = "configs/demo.toml", overrides=()) -> dict:
 
 EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
                                        collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate,
-                                       scene_bonds)}
+                                       notched_plate, long_stability, scene_bonds)}
 
 
 def main(argv=None) -> int:

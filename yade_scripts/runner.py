@@ -189,16 +189,23 @@ class Run:
 
     # ---- schedule (in steps)
     def _schedule(self):
-        cfg, dt = self.cfg, self.sim.dt
-        self.n_total = max(1, int(round(cfg.run.duration / dt)))
-        # series at least as often as asked (floor); frames at the step nearest to k output_interval
-        self.series_every = max(1, int(math.floor(cfg.series_interval / dt + 1e-9)))
-        self.health_every = max(1, min(self.series_every, 100))
-        self.fracture_step = int(math.ceil(cfg.fracture.after_time / dt - 1e-9))
+        cfg = self.cfg
+        self.health_every = 20
+        # the domain a particle may not leave: the packing's box (down to the bed) plus a margin of half its
+        # size; without bed and water nothing stops a fall, so no floor
         p = self.pk.positions
         lo, hi = p.min(axis=0), p.max(axis=0)
+        if cfg.bed.kind == "flat":
+            lo[2] = min(lo[2], cfg.bed.z)
+        elif cfg.bed.kind == "grid":
+            lo[2] = min(lo[2], float(np.min(self.pk.geometry.bed)))
         margin = max(0.5 * float(np.max(hi - lo)), 10 * self.pk.diameter)
-        self.bounds = (lo - margin, hi + margin)
+        lo, hi = lo - margin, hi + margin
+        if cfg.bed.kind == "none" and not cfg.water.enabled:
+            lo[2] = -np.inf
+        self.bounds = (lo, hi)
+        st = self.series["time"]
+        self.last_series_time = float(st[-1]) if st else -np.inf
 
     def check_settled(self):
         """The seed's protocol: kinetic energy fell by run.settle_ratio before fracture is allowed."""
@@ -240,6 +247,7 @@ class Run:
 
     # ---- outputs
     def sample_series(self):
+        self.last_series_time = self.sim.time
         s = self.sim.state()
         v = s["vel"]
         self.series["time"].append(self.sim.time)
@@ -334,26 +342,33 @@ class Run:
         it0 = sim.iter
         status = "completed"
         code = EXIT_OK
+        T = cfg.run.duration
+        si = cfg.series_interval
+        sim.set_settling(not sim.fracture_on)
         with _Signals() as sig:
             try:
-                while sim.iter < self.n_total:
-                    if frac_enabled and not sim.fracture_on and sim.iter >= self.fracture_step:
+                while sim.time < T - 0.5 * sim.dt:
+                    if frac_enabled and not sim.fracture_on and sim.time >= cfg.fracture.after_time - 0.5 * sim.dt:
                         self.check_settled()
+                        sim.set_settling(False)
                         sim.enable_fracture()
                     t_step = time.perf_counter()
                     sim.advance()
                     it = sim.iter
                     self.wall_stepping += time.perf_counter() - t_step
+                    end = sim.time >= T - 0.5 * sim.dt
                     if it % self.health_every == 0:
                         sim.health_check(*self.bounds)
                         self.keep_last_good()
-                    if it % self.series_every == 0:
+                    sampled = False
+                    if sim.time + sim.dt > self.last_series_time + si + 1e-12 * si or end:
                         self.sample_series()
-                    if sim.time >= self.next_frame_time() - 0.5 * sim.dt or it == self.n_total:
+                        sampled = True
+                    if sim.time >= self.next_frame_time() - 0.5 * sim.dt or end:
                         sim.reconcile_bonds()
                         sim.health_check(*self.bounds)
                         self.keep_last_good()
-                        if it % self.series_every != 0:
+                        if not sampled:
                             self.sample_series()
                         self.write_frame()
                         rate = (it - it0) / max(time.perf_counter() - t_loop, 1e-9)
@@ -383,6 +398,7 @@ class Run:
                             f"continue with: hidem run --resume {self.dir}")
                 self.write_checkpoint(signame)
                 self.update_manifest(status="interrupted", completed=False)
+                (self.dir / ".pid").unlink(missing_ok=True)
                 self.writer.publish(self._series_arrays(), sim.broken_time, "interrupted")
                 return 128 + int(sig.received)
         self.finish(status)
@@ -396,6 +412,7 @@ class Run:
     def finish(self, status: str):
         sim = self.sim
         completed = status == "completed"
+        (self.dir / ".pid").unlink(missing_ok=True)
         self.update_manifest(status=status, completed=False)
         self.writer.finalize(self._series_arrays(), sim.broken_time, status, completed)
         if completed:
@@ -429,6 +446,8 @@ def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, 
             config_file: str | None = None, overrides: list[str] | None = None) -> int:
     """Run a configuration into a new folder ``out``; returns the exit code."""
     out = Path(out)
+    if run_alive(out):
+        raise RunError(f"{out} is being run by process {(out / '.pid').read_text().strip()} right now")
     if out.exists() and any(out.iterdir()) and not force:
         raise RunError(f"run folder {out} exists and is not empty: use --force to overwrite it or "
                        f"--resume {out} to continue it")
@@ -438,6 +457,7 @@ def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, 
         shutil.rmtree(out)
     out.mkdir(parents=True)
     atomic_write_text(out / "config.resolved.toml", cfg.to_toml())
+    write_pid(out)
     log = _logger(out, quiet)
     run = Run(cfg, out, packing, log, progress)
     run.manifest = dict(completed=False, status="building", n_particles=packing.n_particles, n_bonds=packing.n_bonds,
@@ -483,6 +503,9 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
             stale.unlink(missing_ok=True)
     cfg = load_config(run_dir / "config.resolved.toml")
     packing, info = prepare(cfg)
+    if run_alive(run_dir):
+        raise RunError(f"{run_dir} is being run by process {(run_dir / '.pid').read_text().strip()} right now")
+    write_pid(run_dir)
     log = _logger(run_dir, quiet)
     run = Run(cfg, run_dir, packing, log, progress)
     run.manifest = read_manifest(run_dir)
@@ -499,6 +522,32 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
     run.update_manifest(status="running", completed=False)
     log.info(f"resumed from {meta['latest']} at t = {run.sim.time:.4g} s (step {run.sim.iter})")
     return run.loop()
+
+
+def write_pid(run_dir: Path) -> None:
+    """Mark the folder as being run by this process (see run_alive)."""
+    atomic_write_text(run_dir / ".pid", f"{os.getpid()}\n")
+
+
+def run_alive(run_dir: Path) -> bool:
+    """True if another live process is running this folder right now."""
+    try:
+        pid = int((Path(run_dir) / ".pid").read_text().strip())
+    except (OSError, ValueError):
+        return False
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:  # a recycled pid belongs to another program: only count hidem/python processes
+        cmd = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+        return "yade_scripts" in cmd or "hidem" in cmd or "batch.py" in cmd
+    except OSError:
+        return True
 
 
 def _existing_frames(run_dir: Path):

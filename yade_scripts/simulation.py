@@ -95,13 +95,18 @@ class Simulation:
         self.inertia = ph.sphere_inertia(self.mass, d)
         self.stiff = ph.beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, packing.lattice)
         self.dt_critical = ph.critical_time_step(self.stiff, self.mass, d, packing.lattice)
-        self.fixed = packing.sets["fixed"].copy()
-        self.margin = packing.sets["margin"] & ~self.fixed
-        if cfg.boundary.lateral == "fixed":
-            self.fixed |= packing.sets["margin"]
+        # held particles: the upstream band (boundary.upstream_dofs blocked) and, with lateral = "fixed",
+        # the margins (all blocked); self.fixed marks them all (run.h5 /particles/fixed)
+        upstream = packing.sets["fixed"].copy()
+        self.margin = packing.sets["margin"] & ~upstream
+        lateral_fixed = self.margin.copy() if cfg.boundary.lateral == "fixed" else np.zeros(self.N, bool)
+        self.fixed = upstream | lateral_fixed
+        self.blocked = {"upstream": (upstream, cfg.boundary.upstream_dofs), "lateral": (lateral_fixed, "xyzXYZ")}
         # degrees of freedom the Python-side damping may change (x y z, then rotations X Y Z)
         self.dof_free = np.ones((self.N, 6))
-        self.dof_free[self.fixed] = 0.0
+        self.dof_free[upstream] *= _dof_mask(cfg.boundary.upstream_dofs)
+        self.dof_free[lateral_fixed] = 0.0
+        self.immobile = np.all(self.dof_free[:, :3] == 0.0, axis=1)  # no translation at all: no drag needed
         if cfg.boundary.lateral == "slip":
             self.dof_free[self.margin] *= _dof_mask("yXZ")
         self.drag_profile = ph.DragProfile(
@@ -117,6 +122,8 @@ class Simulation:
         self.broken = np.zeros(M, dtype=bool)
         self.broken_time = np.full(M, np.nan)
         self.fracture_on = False
+        self.fast_settling = False
+        self._below_at_last_check = None
         self.max_overload = 0.0   # largest (eps + w theta) / eps_c of a bond broken by the combined rule
         self.loads = np.zeros((self.N, 3))
         self.perm_force = np.zeros((self.N, 3))
@@ -126,6 +133,7 @@ class Simulation:
         self.dissipated = dict(viscous=0.0)
         self._state = None
         self._state_iter = -1
+        self._states = None   # cached YADE State objects of the particles (for writing velocities)
         self.c_pair = ph.pair_damping_coefficient(cfg.damping.pair_ratio, self.stiff.kn, self.mass)
         self.c_rot = ph.pair_rotational_damping(cfg.damping.pair_ratio, self.stiff.kr, self.inertia)
         self._laplacian = None
@@ -168,8 +176,9 @@ class Simulation:
             O.cell.setBox(*map(float, self.periodic_cell))
         O.bodies.append([utils.sphere((float(x), float(y), float(z)), R, material=self.ice_mat)
                          for x, y, z in self.pk.positions])
-        for i in np.flatnonzero(self.fixed):
-            O.bodies[int(i)].state.blockedDOFs = "xyzXYZ"
+        for mask, dofs in self.blocked.values():
+            for i in np.flatnonzero(mask):
+                O.bodies[int(i)].state.blockedDOFs = dofs
         if cfg.boundary.lateral == "slip":
             for i in np.flatnonzero(self.margin):
                 O.bodies[int(i)].state.blockedDOFs = "yXZ"
@@ -194,7 +203,7 @@ class Simulation:
             O.trackEnergy = True
 
         # ---- time step
-        self.dt = self._choose_dt(dt)
+        self.dt = self.dt_run = self._choose_dt(dt)
         O.dt = self.dt
 
         # ---- buoyancy and drag from the initial positions, then step 0 creates the bonds
@@ -226,6 +235,7 @@ class Simulation:
             if isinstance(e, w.LinearDragEngine):
                 self.drag_engines[float(e.nu * 6.0 * math.pi * self.R)] = e
         self.dt = float(O.dt)
+        self.dt_run = self._choose_dt(None)
         self.bed_ids = list(range(self.N, len(O.bodies)))
 
     def rekey_drag_engines(self) -> None:
@@ -323,24 +333,34 @@ class Simulation:
         it = self.O.iter
         if self._state is not None and self._state_iter == it:
             return self._state
-        t = time.perf_counter()
         vals = self.w.Subdomain().getStateValuesFromIds(self.ids)
         raw = np.fromiter(vals, dtype=float, count=13 * self.N).reshape(self.N, 13)
-        self._raw = raw
         self._state = dict(pos=raw[:, 0:3], vel=raw[:, 3:6], angvel=raw[:, 6:9],
                            ori=raw[:, [12, 9, 10, 11]])
         self._state_iter = it
-        self.timings["python"] += time.perf_counter() - t
         return self._state
 
     def write_velocities(self, vel: np.ndarray | None = None, angvel: np.ndarray | None = None) -> None:
-        """Write velocities (N,3) and/or angular velocities back to YADE."""
-        raw = self._raw
-        if vel is not None:
-            raw[:, 3:6] = vel
-        if angvel is not None:
-            raw[:, 6:9] = angvel
-        self.w.Subdomain().setStateValuesFromIds(self.ids, raw.ravel().tolist())
+        """Write velocities (N,3) and/or angular velocities back to YADE.
+
+        Body by body through the State objects: Subdomain.setStateValuesFromIds
+        (the bulk setter of YADE 2023.02a) leaks every float passed to it
+        (measured 32 bytes per value per call), which exhausted 24 GB within
+        5000 steps of the demo, so it is not used.
+        """
+        if self._states is None:
+            self._states = [self.O.bodies[i].state for i in range(self.N)]
+        V = self.Vector3
+        if vel is not None and angvel is not None:
+            for st, r in zip(self._states, np.hstack([vel, angvel]).tolist()):
+                st.vel = V(r[0], r[1], r[2])
+                st.angVel = V(r[3], r[4], r[5])
+        elif vel is not None:
+            for st, r in zip(self._states, vel.tolist()):
+                st.vel = V(r[0], r[1], r[2])
+        elif angvel is not None:
+            for st, r in zip(self._states, angvel.tolist()):
+                st.angVel = V(r[0], r[1], r[2])
         self._state_iter = -1
 
     def set_velocities(self, ids, vel) -> None:
@@ -394,7 +414,7 @@ class Simulation:
         breakage rule.
         """
         O = self.O
-        viscous = self.cfg.damping.mode == "viscous"
+        viscous = self.damping_mode == "viscous"
         damp_every = self.cfg.damping.interval
         zone_every = self.cfg.drag.update_interval
         check_every = self.cfg.fracture.check_interval
@@ -410,15 +430,46 @@ class Simulation:
             if self.fracture_on and it % check_every == 0:
                 self.check_breakage()
 
+    @property
+    def damping_mode(self) -> str:
+        """The damping in use now: damping.mode, or "newton" while fast-settling."""
+        return "newton" if self.fast_settling else self.cfg.damping.mode
+
+    def set_settling(self, settling: bool) -> None:
+        """Switch the fast-settle shortcut (settle.mode = "fast") on or off.
+
+        While settling fast: dt = settle.dt_safety x critical step (within the
+        drag limit) and YADE's non-viscous damping settle.newton; afterwards the
+        run's own dt and damping. With settle.mode = "physical" nothing changes.
+        """
+        cfg = self.cfg
+        fast = settling and cfg.settle.mode == "fast"
+        self.fast_settling = fast
+        if fast:
+            dt = min(cfg.settle.dt_safety * self.dt_critical, ph.drag_time_step_limit(self.mass, self.max_drag_coefficient()))
+            self.newton.damping = cfg.settle.newton
+        else:
+            dt = self.dt_run
+            self.newton.damping = cfg.damping.newton if cfg.damping.mode == "newton" else 0.0
+        if fast:
+            self.log(f"fast settling until fracture.after_time: dt = {dt:.4g} s, non-viscous damping "
+                     f"{cfg.settle.newton}")
+        self.O.dt = self.dt = dt
+
     # ------------------------------------------------------------------ derived quantities
     def kinetic_energy(self) -> float:
         """Translational kinetic energy sum 1/2 m v^2 (J), seed eq. S3."""
         v = self.state()["vel"]
         return 0.5 * self.mass * float(np.einsum("ij,ij->", v, v))
 
+    @property
+    def box(self):
+        """Current size of the periodic cell (m), None for an ordinary scene."""
+        return None if self.periodic_cell is None else np.array(self.O.cell.size)
+
     def bond_strain(self) -> np.ndarray:
         """Axial strain of every bond (broken ones too: crevasse opening) (1)."""
-        return ph.bond_strain(self.state()["pos"], self.bonds, self.length0)
+        return ph.bond_strain(self.state()["pos"], self.bonds, self.length0, self.box)
 
     def elastic_energy(self) -> float:
         """Elastic energy stored in YADE's bonds and contacts (J)."""
@@ -462,7 +513,7 @@ class Simulation:
         bed_z = g.sample("bed", x, y) if cfg.bed.kind != "flat" else np.full(self.N, cfg.bed.z)
         cbed = cfg.drag.friction_scale * g.sample("friction", x, y) * d * d
         coef = self.drag_profile.quantized(z, bed_z, cbed, cfg.drag.levels)
-        coef[self.fixed] = 0.0
+        coef[self.immobile] = 0.0
         if force or np.any(coef != self.drag_coef):
             self._assign_drag(coef)
         self.timings["python"] += time.perf_counter() - t
@@ -502,7 +553,7 @@ class Simulation:
         if self.broken.any():
             pos = self.state()["pos"]
             k = np.flatnonzero(self.broken)
-            dv = pos[self.bonds[k, 1]] - pos[self.bonds[k, 0]]
+            dv = ph.bond_vectors(pos, self.bonds[k], self.box)
             touching[k] = np.einsum("ij,ij->i", dv, dv) < (self.pk.diameter ** 2)
         if not np.array_equal(touching, self.touching):
             self.touching = touching
@@ -564,6 +615,7 @@ class Simulation:
                 inter.phys.normalAdhesion = inter.phys.kn * eps_c * self.pk.diameter
                 n += 1
         self.fracture_on = True
+        self._below_at_last_check = None
         self.log(f"t = {self.time:.4g} s: fracture enabled on {n} bonds (eps_c = {eps_c:g})")
 
     def check_breakage(self) -> int:
@@ -580,13 +632,18 @@ class Simulation:
         s = self.state()
         intact = np.flatnonzero(~self.broken)
         pairs = self.bonds[intact]
-        eps = ph.bond_strain(s["pos"], pairs, self.length0[intact])
+        eps = ph.bond_strain(s["pos"], pairs, self.length0[intact], self.box)
         rot = ph.relative_rotation(s["ori"], pairs, cfg.rotation_measure)
         load = ph.breakage_load(eps, rot, cfg.bending_weight)
         over = load >= cfg.strain_threshold
         cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
-        if over.any():
-            worst = float(load[over].max()) / cfg.strain_threshold
+        # overload: bonds that were below eps_c at the previous check and are far above it now
+        # (bonds already beyond eps_c when fracture is switched on simply break: not an overload)
+        fresh = over & self._below_at_last_check[intact] if self._below_at_last_check is not None else None
+        self._below_at_last_check = np.zeros(len(self.bonds), dtype=bool)
+        self._below_at_last_check[intact[~over]] = True
+        if fresh is not None and fresh.any():
+            worst = float(load[fresh].max()) / cfg.strain_threshold
             self.max_overload = max(self.max_overload, worst)
             if cfg.max_overload > 0 and worst > cfg.max_overload:
                 raise UnstableError(

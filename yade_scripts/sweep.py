@@ -178,8 +178,15 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
     t0 = time.time()
     manifest = run_dir / "manifest.json"
     status = _status(run_dir)
+    if status in ("completed", "resumable") and not _same_config(config_file, run_dir):
+        status = "restart"  # the folder holds a run of another configuration: run this one afresh
     if status == "completed":
         return dict(status="completed", exit_code=0, skipped=True, error="", elapsed_s=0.0)
+    from .runner import run_alive
+
+    if run_alive(run_dir):
+        return dict(status="running elsewhere", exit_code="", skipped=True, error="another process runs it now",
+                    elapsed_s=0.0)
     if status == "resumable":
         cmd = [hidem_python, "-m", "yade_scripts.cli", "run", "--resume", str(run_dir), "--quiet", "--no-progress"]
     else:
@@ -215,6 +222,16 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
         except Exception as exc:  # the run itself is fine; the row says what went wrong
             row["error"] = f"post-processing failed: {exc}"
     return row
+
+
+def _same_config(config_file: str, run_dir: Path) -> bool:
+    """True if the run folder was made from the same resolved configuration."""
+    try:
+        a = tomllib.loads(Path(config_file).read_text())
+        b = tomllib.loads((run_dir / "config.resolved.toml").read_text())
+    except (OSError, tomllib.TOMLDecodeError):
+        return False
+    return a == b
 
 
 def _manifest_status(path: Path) -> str:

@@ -1,0 +1,398 @@
+"""Speed-accuracy charts, stability maps and shortcut charts -> docs/performance.md.
+
+Every knob is run on two scenes, the demo terminus (configs/demo.toml) and
+the small block (configs/bench_block.toml), and compared with a reference
+run of the same scene at the seed's fixed dt = 1e-4 s, the breakage check
+every step, drag re-binned every step and the viscous pair damping every
+step. Runs are ordinary run folders under --runs (default runs/perf); a run
+that already completed is reused, so the command can be re-run or resumed.
+
+Errors against the reference:
+
+* kinetic energy: mean KE in 0.5 s windows, the largest relative difference
+  over all windows (the whole curve, settling and fracture);
+* broken bonds: relative difference of the broken-bond percentage at the end;
+* crevasse map: Jaccard overlap of the sets of broken bonds (1 = identical);
+* block: relative error of the tip deflection (mean vertical displacement of
+  the free end) at the fracture time.
+
+Stability maps run the failure cases (dt beyond the critical step, a very
+long breakage-check interval, too little damping to settle) and record how
+the code stops (exit code 3 and its reason).
+
+    .venv/bin/python benchmarks/speed_accuracy.py [--runs runs/perf] [--jobs 2] [--only demo|block] [--out docs/performance.md]
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from glacier_setup.config import load_config  # noqa: E402
+from postprocess.runfolder import RunData, atomic_write_text, read_manifest  # noqa: E402
+
+REF = {"run.dt": 1e-4, "fracture.check_interval": 1, "drag.update_interval": 1, "damping.mode": "viscous",
+       "damping.interval": 1}
+EXACT = {"fracture.check_interval": 1, "drag.update_interval": 1, "damping.mode": "viscous", "damping.interval": 1}
+
+SCENES = {"demo": ROOT / "configs" / "demo.toml", "block": ROOT / "configs" / "bench_block.toml"}
+
+
+def knob_runs() -> dict:
+    """{knob: [(label, overrides)]} for the speed-accuracy charts (applied to each scene)."""
+    return {
+        "time step": [("dt 1e-4 (ref)", REF)] + [
+            (f"auto x{s}", dict(EXACT, **{"run.dt": "auto", "run.dt_safety": s})) for s in (0.25, 0.5, 0.8)],
+        "breakage check interval": [
+            (f"k={k}", dict(EXACT, **{"fracture.check_interval": k})) for k in (1, 2, 5, 10, 50)],
+        "damping model": [
+            ("viscous every step", dict(EXACT, **{"fracture.check_interval": 10, "drag.update_interval": 10})),
+            ("viscous every 5 steps", {"fracture.check_interval": 10, "drag.update_interval": 10,
+                                       "damping.mode": "viscous", "damping.interval": 5}),
+            ("non-viscous (newton 0.2)", {"fracture.check_interval": 10, "drag.update_interval": 10,
+                                          "damping.mode": "newton"}),
+            ("contact damping only", {"fracture.check_interval": 10, "drag.update_interval": 10,
+                                      "damping.mode": "contact"}),
+        ],
+        "drag/buoyancy update interval": [
+            (f"every {n}", dict(EXACT, **{"drag.update_interval": n})) for n in (1, 10, 50)],
+        "fast settling": [
+            ("physical settling", dict(EXACT, **{"fracture.check_interval": 10, "drag.update_interval": 10})),
+            ("fast settling", dict(EXACT, **{"fracture.check_interval": 10, "drag.update_interval": 10,
+                                             "settle.mode": "fast"})),
+        ],
+    }
+
+
+def size_runs(scene: str) -> list:
+    if scene == "demo":
+        return [(f"d={d:g} m", {"particles.diameter": d}) for d in (16.0, 12.0, 10.0, 8.0)]
+    return [(f"d={d:g} m", {"particles.diameter": d}) for d in (2.5, 2.0, 1.5, 1.0)]
+
+
+def domain_runs(scene: str) -> list:
+    if scene != "demo":
+        return []
+    return [("full (400 m x 60 m)", {}),
+            ("cropped upstream (300 m)", {"scene.length": 300.0}),
+            ("narrow strip (40 m, slip sides)", {"scene.width": 40.0}),
+            ("strip with free sides (60 m)", {"boundary.lateral": "free"})]
+
+
+def stability_runs(scene: str) -> list:
+    """(label, overrides, what it probes); each may fail on purpose."""
+    out = []
+    for r in (0.8, 1.0, 1.2, 1.41, 1.6, 2.0):
+        out.append((f"dt = {r} x critical", {"run.dt_safety": 1.0, "run.dt": f"critical*{r}",
+                                              "run.allow_unstable_dt": True}, "time step"))
+    for k in (10, 50, 200, 1000):
+        out.append((f"check every {k}", {"fracture.check_interval": k}, "check interval"))
+    for ratio in (0.0, 0.01, 0.05):
+        over = {"damping.pair_ratio": ratio, "drag.air": 0.0, "drag.water": 0.0, "bed.friction": 0.0,
+                "run.settle_ratio": 10.0}
+        out.append((f"pair damping {ratio}, no drag", over, "damping"))
+    return out
+
+
+# --------------------------------------------------------------------------
+# running
+# --------------------------------------------------------------------------
+
+def resolve(scene: str, over: dict) -> dict:
+    """Turn symbolic values (dt = "critical*r") into numbers."""
+    over = dict(over)
+    dt = over.get("run.dt")
+    if isinstance(dt, str) and dt.startswith("critical*"):
+        from yade_scripts.runner import prepare
+
+        cfg = load_config(SCENES[scene], [], extra={k: v for k, v in over.items() if k != "run.dt"})
+        _, info = prepare(cfg)
+        over["run.dt"] = float(dt.split("*")[1]) * info["dt_critical"]
+    return over
+
+
+def run_id(scene: str, group: str, label: str) -> str:
+    import re
+
+    if group == "ref":
+        return f"{scene}_ref"
+    return re.sub(r"[^A-Za-z0-9.=+-]+", "_", f"{scene}_{group}_{label}").strip("_")
+
+
+def run_all(jobs: list, runs: Path, n_jobs: int) -> dict:
+    """Run (or reuse) every (scene, id, overrides); returns {id: result row}."""
+    from yade_scripts.sweep import run_point
+
+    cfg_dir = runs / "configs"
+    cfg_dir.mkdir(parents=True, exist_ok=True)
+    todo = []
+    for scene, rid, over in jobs:
+        if rid in {t[1] for t in todo}:
+            continue
+        cfg = load_config(SCENES[scene], [], extra=resolve(scene, over))
+        path = cfg_dir / f"{rid}.toml"
+        atomic_write_text(path, cfg.to_toml())
+        todo.append((scene, rid, path))
+    results = {}
+
+    def one(item):
+        scene, rid, path = item
+        t = time.time()
+        res = run_point(str(path), str(runs / rid), sys.executable, str(ROOT))
+        print(f"  {rid}: {res['status']}{' (reused)' if res.get('skipped') else ''} in {time.time() - t:.0f} s"
+              + (f" - {res['error']}" if res.get("error") else ""), file=sys.stderr, flush=True)
+        return rid, res
+
+    with ThreadPoolExecutor(max_workers=n_jobs) as ex:
+        for rid, res in ex.map(one, todo):
+            results[rid] = res
+    return results
+
+
+# --------------------------------------------------------------------------
+# metrics
+# --------------------------------------------------------------------------
+
+def load_run(run_dir: Path) -> dict | None:
+    if not (run_dir / "run.h5").exists():
+        return None
+    with RunData(run_dir) as rd:
+        s = rd.series()
+        m = rd.manifest
+        last = rd.frame(-1)
+        out = dict(time=s["time"], ke=s["kinetic_energy"], broken=last["bond_broken"], t_end=last["time"],
+                   wall=float(m.get("wall_time_s", np.nan)), setup=float(m.get("setup_time_s", np.nan)),
+                   status=m.get("status"), failure=m.get("failure"), n_particles=rd.manifest.get("n_particles"),
+                   dt=float(rd.attrs["dt"]), max_overload=m.get("max_overload"),
+                   ke_drop=m.get("kinetic_energy_drop_at_fracture"))
+        t_frac = float(rd.attrs.get("fracture_after_time", np.nan))
+        times = rd.frame_times()
+        if len(times):
+            k = int(np.argmin(np.abs(times - t_frac)))
+            fr = rd.frame(k)
+            x0 = rd.position0
+            tip = x0[:, 0] > x0[:, 0].max() - 0.5 * float(rd.attrs["particle_diameter"])
+            out["tip_deflection"] = float(-(fr["position"][tip, 2] - x0[tip, 2]).mean())
+    return out
+
+
+def windowed(time_: np.ndarray, ke: np.ndarray, width: float, t_end: float) -> np.ndarray:
+    edges = np.arange(0.0, t_end + 1e-9, width)
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = (time_ >= a) & (time_ < b)
+        out.append(ke[m].mean() if m.any() else np.nan)
+    return np.array(out)
+
+
+def errors(run: dict, ref: dict) -> dict:
+    T = min(run["t_end"], ref["t_end"])
+    a = windowed(run["time"], run["ke"], 0.5, T)
+    b = windowed(ref["time"], ref["ke"], 0.5, T)
+    ok = np.isfinite(a) & np.isfinite(b) & (b > 0)
+    ke_err = float(np.max(np.abs(a[ok] / b[ok] - 1))) if ok.any() else np.nan
+    pa, pb = 100 * run["broken"].mean(), 100 * ref["broken"].mean()
+    union = np.sum(run["broken"] | ref["broken"])
+    jac = float(np.sum(run["broken"] & ref["broken"]) / union) if union else 1.0
+    out = dict(ke_error=ke_err, broken_percent=pa, broken_error=abs(pa - pb) / pb if pb > 0 else np.nan,
+               crevasse_overlap=jac)
+    if "tip_deflection" in run and "tip_deflection" in ref and ref["tip_deflection"]:
+        out["tip_error"] = abs(run["tip_deflection"] / ref["tip_deflection"] - 1)
+    return out
+
+
+# --------------------------------------------------------------------------
+# charts and the report
+# --------------------------------------------------------------------------
+
+def chart(path: Path, title: str, rows: list, ref_wall: float, err_keys) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(err_keys), figsize=(4.6 * len(err_keys), 3.8), constrained_layout=True,
+                             squeeze=False)
+    for ax, (key, name) in zip(axes[0], err_keys):
+        for r in rows:
+            if r.get(key) is None or not np.isfinite(r.get(key, np.nan)):
+                continue
+            y = 100 * r[key] if key != "crevasse_overlap" else r[key]
+            ax.plot(r["wall"], y, "o", ms=7)
+            ax.annotate(r["label"], (r["wall"], y), textcoords="offset points", xytext=(5, 4), fontsize=8)
+        if np.isfinite(ref_wall):
+            ax.axvline(ref_wall, color="0.5", ls=":", lw=1)
+            ax.text(ref_wall, 0.98, " reference", transform=ax.get_xaxis_transform(), fontsize=7, va="top")
+        ax.set_xscale("log")
+        ax.set_xlabel("wall time of time stepping (s)")
+        ax.set_ylabel(name)
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fmt(v, pct=False, nd=1):
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "-"
+    return f"{100 * v:.{nd}f} %" if pct else (f"{v:.{nd}f}" if isinstance(v, float) else str(v))
+
+
+def report(out_md: Path, runs: Path, scenes: list) -> None:
+    img_dir = out_md.parent / "performance"
+    img_dir.mkdir(parents=True, exist_ok=True)
+    lines = ["# Performance: speed, accuracy and stability", "",
+             "Generated by `make perf` (`benchmarks/speed_accuracy.py`, `benchmarks/bench_step.py`, "
+             "`benchmarks/bench_packing.py`) on the 2-core development machine. Wall times are of the time stepping "
+             "(YADE plus the Python-side physics), measured in the runs themselves; timings on a shared machine "
+             "vary by up to 2x, so compare points within one chart. CSV files of every table are in "
+             "`docs/performance/`.", ""]
+    lines += step_section(img_dir)
+    csv_rows = []
+    for scene in scenes:
+        ref = load_run(runs / run_id(scene, "ref", "ref"))
+        if ref is None:
+            lines += [f"## {scene}: reference run missing", ""]
+            continue
+        lines += [f"## Speed against accuracy: {scene} ({ref['n_particles']} particles)", "",
+                  f"Reference: dt = 1e-4 s, breakage check every step, zones every step, viscous pair damping every "
+                  f"step; {ref['wall']:.0f} s of stepping, broken bonds {100 * ref['broken'].mean():.2f} %"
+                  + (f", tip deflection at the fracture time {ref['tip_deflection']:.4f} m" if scene == "block" else "")
+                  + ".", ""]
+        groups = dict(knob_runs())
+        groups["particle size"] = size_runs(scene)
+        if domain_runs(scene):
+            groups["domain (model no more than needed)"] = domain_runs(scene)
+        for group, items in groups.items():
+            rows = []
+            for label, over in items:
+                rid = run_id(scene, "ref", "ref") if over is REF else run_id(scene, group, label)
+                r = load_run(runs / rid)
+                if r is None:
+                    continue
+                row = dict(scene=scene, group=group, label=label, wall=r["wall"], status=r["status"],
+                           speedup=ref["wall"] / r["wall"] if r["wall"] else np.nan, dt=r["dt"],
+                           n_particles=r["n_particles"], **errors(r, ref))
+                rows.append(row)
+            if not rows:
+                continue
+            csv_rows += rows
+            err_keys = [("ke_error", "kinetic energy error (%)"), ("broken_error", "broken-bond % error (%)"),
+                        ("crevasse_overlap", "broken-bond overlap (1 = same)")]
+            if scene == "block":
+                err_keys.append(("tip_error", "tip deflection error (%)"))
+            png = img_dir / f"{scene}_{run_id('', '', group).strip('_')}.png"
+            chart(png, f"{scene}: {group}", rows, ref["wall"], err_keys)
+            lines += [f"### {group}", "", f"![{scene} {group}](performance/{png.name})", "",
+                      "| setting | dt (s) | wall (s) | speed-up vs ref | KE error | broken % | broken error | overlap |"
+                      + (" tip error |" if scene == "block" else ""),
+                      "|---|---|---|---|---|---|---|---|" + ("---|" if scene == "block" else "")]
+            for r in rows:
+                lines.append(f"| {r['label']} | {r['dt']:.3g} | {r['wall']:.0f} | {r['speedup']:.1f}x | "
+                             f"{fmt(r['ke_error'], True)} | {r['broken_percent']:.2f} | {fmt(r['broken_error'], True)} | "
+                             f"{r['crevasse_overlap']:.2f} |" + (f" {fmt(r.get('tip_error'), True, 2)} |"
+                                                                   if scene == "block" else ""))
+            lines.append("")
+        lines += stability_section(scene, runs)
+    if csv_rows:
+        keys = list(dict.fromkeys(k for r in csv_rows for k in r))
+        with open(img_dir / "speed_accuracy.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=keys)
+            w.writeheader()
+            w.writerows(csv_rows)
+    atomic_write_text(out_md, "\n".join(lines) + "\n")
+
+
+def step_section(img_dir: Path) -> list:
+    path = ROOT / "benchmarks" / "results" / "step.csv"
+    out = ["## Cost per step", ""]
+    if not path.exists():
+        return out + ["(run `benchmarks/bench_step.py`)", ""]
+    rows = list(csv.DictReader(open(path)))
+    (img_dir / "step.csv").write_text(path.read_text())
+    out += ["Same block, same process, medians of 3 interleaved measurements "
+            "(`benchmarks/bench_step.py`). `bare` is YADE's own cohesive step (no drag engines, no Python).", "",
+            "| particles | bonds | threads | bare (us/particle-step) | default | viscous every step | viscous every 5 | newton | contact | setup (s) |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {r['n_particles']} | {r['n_bonds']} | {r['threads']} | {float(r['bare_us_per_particle_step']):.2f} | "
+                   f"x{float(r['default_ratio']):.2f} | x{float(r['viscous_ratio']):.2f} | x{float(r['viscous5_ratio']):.2f} | "
+                   f"x{float(r['newton_ratio']):.2f} | x{float(r['contact_ratio']):.2f} | {float(r['setup_s']):.1f} |")
+    out.append("")
+    br = json.loads(rows[-1]["breakdown"])
+    out += [f"Where the time goes (default physics, {rows[-1]['n_particles']} particles, {rows[-1]['threads']} "
+            "thread(s)): " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in sorted(br.items(), key=lambda kv: -kv[1])),
+            ""]
+    mem = [r for r in rows if r.get("marginal_memory_bytes_per_particle")]
+    if mem:
+        out += [f"Memory: {float(mem[-1]['marginal_memory_bytes_per_particle']) / 1024:.1f} kB per additional particle "
+                f"(peak RSS, YADE with its bonds); packing alone (`benchmarks/bench_packing.py`): see below.", ""]
+    pk = ROOT / "benchmarks" / "results" / "packing.csv"
+    if pk.exists():
+        prow = list(csv.DictReader(open(pk)))
+        out += ["| packing | particles | bonds | time (s) | peak memory (MB) |", "|---|---|---|---|---|"]
+        for r in prow:
+            out.append(f"| {r['kind']} {r['lattice']} | {r['particles']} | {r['bonds']} | {r['total_s']} | "
+                       f"{r['peak_memory_MB']} |")
+        out.append("")
+    return out
+
+
+def stability_section(scene: str, runs: Path) -> list:
+    out = [f"### Stability map: {scene}", "",
+           "| case | probes | outcome | how the code stopped | max bond overload (x eps_c) | KE drop before fracture |",
+           "|---|---|---|---|---|---|"]
+    n = 0
+    for label, over, what in stability_runs(scene):
+        r = load_run(runs / run_id(scene, "stability", label))
+        if r is None:
+            continue
+        n += 1
+        how = "-" if not r["failure"] else f"exit 3: {r['failure'].get('kind')}: {r['failure']['reason']}"
+        out.append(f"| {label} | {what} | {r['status']} | {how} | {fmt(r['max_overload'], nd=2)} | "
+                   f"{fmt(r['ke_drop'], nd=3) if r['ke_drop'] is not None else '-'} |")
+    return (out + [""]) if n else []
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", default=str(ROOT / "runs" / "perf"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", choices=sorted(SCENES), action="append")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "performance.md"))
+    ap.add_argument("--report-only", action="store_true", help="only regenerate the report from existing runs")
+    a = ap.parse_args(argv)
+    runs = Path(a.runs)
+    scenes = a.only or sorted(SCENES)
+    if not a.report_only:
+        jobs = []
+        for scene in scenes:
+            jobs.append((scene, run_id(scene, "ref", "ref"), REF))
+            groups = dict(knob_runs())
+            groups["particle size"] = size_runs(scene)
+            groups["domain (model no more than needed)"] = domain_runs(scene)
+            for group, items in groups.items():
+                for label, over in items:
+                    if over is not REF:
+                        jobs.append((scene, run_id(scene, group, label), over))
+            for label, over, _ in stability_runs(scene):
+                jobs.append((scene, run_id(scene, "stability", label), over))
+        print(f"{len(jobs)} runs ({a.jobs} at once) into {runs}", file=sys.stderr)
+        run_all(jobs, runs, a.jobs)
+    report(Path(a.out), runs, scenes)
+    print(f"wrote {a.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
