@@ -41,11 +41,11 @@ bench: setup
 	$(PY) benchmarks/bench_packing.py
 	$(PY) benchmarks/bench_step.py
 
-perf: setup
-	$(PY) benchmarks/speed_accuracy.py --out docs/performance.md
+perf: bench
+	$(PY) benchmarks/speed_accuracy.py --runs $(RUNS)/perf --out docs/performance.md
 
 study: setup
-	$(PY) -m yade_scripts.study --out $(RUNS)/study --doc docs/study.md
+	$(PY) -m yade_scripts.study --runs $(RUNS)/study --doc docs/study.md
 
 clean:
 	rm -rf $(RUNS) .pytest_cache

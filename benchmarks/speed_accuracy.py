@@ -75,8 +75,9 @@ def knob_runs() -> dict:
 
 
 def size_runs(scene: str) -> list:
+    """Particle size on the block (the demo terminus's size sweep is part of the study, docs/study.md)."""
     if scene == "demo":
-        return [(f"d={d:g} m", {"particles.diameter": d}) for d in (16.0, 12.0, 10.0, 8.0)]
+        return []
     return [(f"d={d:g} m", {"particles.diameter": d}) for d in (2.5, 2.0, 1.5, 1.0)]
 
 
@@ -90,8 +91,10 @@ def domain_runs(scene: str) -> list:
 
 
 def stability_runs(scene: str) -> list:
-    """(label, overrides, what it probes); each may fail on purpose."""
+    """(label, overrides, what it probes) on the small block; each may fail on purpose."""
     out = []
+    if scene != "block":
+        return out
     for r in (0.8, 1.0, 1.2, 1.41, 1.6, 2.0):
         out.append((f"dt = {r} x critical", {"run.dt_safety": 1.0, "run.dt": f"critical*{r}",
                                               "run.allow_unstable_dt": True}, "time step"))
@@ -129,20 +132,34 @@ def run_id(scene: str, group: str, label: str) -> str:
     return re.sub(r"[^A-Za-z0-9.=+-]+", "_", f"{scene}_{group}_{label}").strip("_")
 
 
-def run_all(jobs: list, runs: Path, n_jobs: int) -> dict:
-    """Run (or reuse) every (scene, id, overrides); returns {id: result row}."""
-    from yade_scripts.sweep import run_point
-
+def plan(jobs: list, runs: Path):
+    """Write each distinct configuration once; returns (todo, aliases) and merges runs/aliases.json."""
     cfg_dir = runs / "configs"
     cfg_dir.mkdir(parents=True, exist_ok=True)
-    todo = []
+    todo, seen, aliases = [], {}, {}
     for scene, rid, over in jobs:
-        if rid in {t[1] for t in todo}:
+        text = load_config(SCENES[scene], [], extra=resolve(scene, over)).to_toml()
+        if text in seen:  # the same configuration under another label: run it once
+            aliases[rid] = seen[text]
             continue
-        cfg = load_config(SCENES[scene], [], extra=resolve(scene, over))
+        seen[text] = rid
         path = cfg_dir / f"{rid}.toml"
-        atomic_write_text(path, cfg.to_toml())
+        atomic_write_text(path, text)
         todo.append((scene, rid, path))
+    alias_file = runs / "aliases.json"
+    old = json.loads(alias_file.read_text()) if alias_file.exists() else {}
+    old.update(aliases)
+    atomic_write_text(alias_file, json.dumps(old, indent=1))
+    return todo, aliases
+
+
+def run_all(todo: list, runs: Path, n_jobs: int) -> dict:
+    """Run (or reuse) every planned (scene, id, config file); returns {id: result row}.
+
+    Runs one by one (or ``n_jobs`` at once); see yade_scripts.sweep.run_point.
+    """
+    from yade_scripts.sweep import run_point
+
     results = {}
 
     def one(item):
@@ -164,6 +181,11 @@ def run_all(jobs: list, runs: Path, n_jobs: int) -> dict:
 # --------------------------------------------------------------------------
 
 def load_run(run_dir: Path) -> dict | None:
+    alias_file = run_dir.parent / "aliases.json"
+    if alias_file.exists():
+        alias = json.loads(alias_file.read_text()).get(run_dir.name)
+        if alias:
+            run_dir = run_dir.parent / alias
     if not (run_dir / "run.h5").exists():
         return None
     with RunData(run_dir) as rd:
@@ -202,8 +224,11 @@ def errors(run: dict, ref: dict) -> dict:
     ok = np.isfinite(a) & np.isfinite(b) & (b > 0)
     ke_err = float(np.max(np.abs(a[ok] / b[ok] - 1))) if ok.any() else np.nan
     pa, pb = 100 * run["broken"].mean(), 100 * ref["broken"].mean()
-    union = np.sum(run["broken"] | ref["broken"])
-    jac = float(np.sum(run["broken"] & ref["broken"]) / union) if union else 1.0
+    if run["broken"].shape == ref["broken"].shape:
+        union = np.sum(run["broken"] | ref["broken"])
+        jac = float(np.sum(run["broken"] & ref["broken"]) / union) if union else 1.0
+    else:  # another packing (particle size, domain): bond-by-bond overlap is undefined
+        jac = np.nan
     out = dict(ke_error=ke_err, broken_percent=pa, broken_error=abs(pa - pb) / pb if pb > 0 else np.nan,
                crevasse_overlap=jac)
     if "tip_deflection" in run and "tip_deflection" in ref and ref["tip_deflection"]:
@@ -300,7 +325,7 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
             for r in rows:
                 lines.append(f"| {r['label']} | {r['dt']:.3g} | {r['wall']:.0f} | {r['speedup']:.1f}x | "
                              f"{fmt(r['ke_error'], True)} | {r['broken_percent']:.2f} | {fmt(r['broken_error'], True)} | "
-                             f"{r['crevasse_overlap']:.2f} |" + (f" {fmt(r.get('tip_error'), True, 2)} |"
+                             f"{fmt(r['crevasse_overlap'], nd=2)} |" + (f" {fmt(r.get('tip_error'), True, 2)} |"
                                                                    if scene == "block" else ""))
             lines.append("")
         lines += stability_section(scene, runs)
@@ -374,21 +399,22 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     runs = Path(a.runs)
     scenes = a.only or sorted(SCENES)
+    jobs = []
+    for scene in scenes:
+        jobs.append((scene, run_id(scene, "ref", "ref"), REF))
+        groups = dict(knob_runs())
+        groups["particle size"] = size_runs(scene)
+        groups["domain (model no more than needed)"] = domain_runs(scene)
+        for group, items in groups.items():
+            for label, over in items:
+                if over is not REF:
+                    jobs.append((scene, run_id(scene, group, label), over))
+        for label, over, _ in stability_runs(scene):
+            jobs.append((scene, run_id(scene, "stability", label), over))
+    todo, _ = plan(jobs, runs)
     if not a.report_only:
-        jobs = []
-        for scene in scenes:
-            jobs.append((scene, run_id(scene, "ref", "ref"), REF))
-            groups = dict(knob_runs())
-            groups["particle size"] = size_runs(scene)
-            groups["domain (model no more than needed)"] = domain_runs(scene)
-            for group, items in groups.items():
-                for label, over in items:
-                    if over is not REF:
-                        jobs.append((scene, run_id(scene, group, label), over))
-            for label, over, _ in stability_runs(scene):
-                jobs.append((scene, run_id(scene, "stability", label), over))
-        print(f"{len(jobs)} runs ({a.jobs} at once) into {runs}", file=sys.stderr)
-        run_all(jobs, runs, a.jobs)
+        print(f"{len(todo)} runs ({a.jobs} at once) into {runs}", file=sys.stderr)
+        run_all(todo, runs, a.jobs)
     report(Path(a.out), runs, scenes)
     print(f"wrote {a.out}", file=sys.stderr)
     return 0

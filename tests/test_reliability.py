@@ -15,9 +15,8 @@ import pytest
 
 from conftest import ROOT, hidem
 
-# A 544-particle terminus (d = 20 m) that breaks bonds within seconds of simulated time.
-KILL = ["particles.diameter=20", "scene.length=300", "fracture.after_time=0.1", "run.output_interval=0.5",
-        "undercut.front_height=100", "undercut.front_depth=60", "run.settle_ratio=0"]
+# The small overhang of the benchmarks (227 particles) breaking at its root soon after 1 s.
+KILL = ["fracture.after_time=1.0", "run.output_interval=0.5"]
 
 
 def sets(items):
@@ -27,8 +26,8 @@ def sets(items):
     return out
 
 
-def start_run(out: Path, *extra, duration=16.0, checkpoint=0.0):
-    cmd = [sys.executable, "-m", "yade_scripts.cli", "run", "configs/demo.toml", "--out", str(out), "--no-progress",
+def start_run(out: Path, *extra, duration=6.0, checkpoint=0.0):
+    cmd = [sys.executable, "-m", "yade_scripts.cli", "run", "configs/bench_block.toml", "--out", str(out), "--no-progress",
            "--quiet", *sets(KILL + [f"run.duration={duration}", f"run.checkpoint_interval={checkpoint}", *extra])]
     return subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
@@ -121,7 +120,7 @@ def test_resume_refuses_complete_or_foreign_folders(tmp_path, reference):
 def test_run_h5_is_readable_after_sigkill_at_any_moment(tmp_path):
     """Kill -9 at several moments: run.h5 always opens, frames read, manifest never says completed."""
     rng = np.random.default_rng(7)
-    for k, delay in enumerate(rng.uniform(0.3, 5.0, size=6)):
+    for k, delay in enumerate(rng.uniform(0.3, 8.0, size=6)):
         out = tmp_path / f"run{k}"
         p = start_run(out)
         time.sleep(delay)
