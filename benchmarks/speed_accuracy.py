@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -39,7 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from glacier_setup.config import load_config  # noqa: E402
-from postprocess.runfolder import RunData, atomic_write_text, read_manifest  # noqa: E402
+from postprocess.runfolder import RunData, atomic_write_text  # noqa: E402
 
 REF = {"run.dt": 1e-4, "fracture.check_interval": 1, "drag.update_interval": 1, "damping.mode": "viscous",
        "damping.interval": 1}

@@ -301,19 +301,17 @@ def schema_keys() -> list[str]:
 # --------------------------------------------------------------------------
 
 def _read_toml(path: Path) -> dict:
+    from .gridio import open_problem
+
     try:
         with open(path, "rb") as fh:
             return tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"config file not found: {path}") from None
-    except IsADirectoryError:
-        raise ConfigError(f"config path is a directory, not a TOML file: {path}") from None
-    except PermissionError:
-        raise ConfigError(f"config file is not readable (permission denied): {path}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     except UnicodeDecodeError:
         raise ConfigError(f"{path}: not a text (UTF-8) TOML file") from None
+    except OSError as exc:
+        raise ConfigError(open_problem(exc, path, "config file")) from None
 
 
 def _close_matches(name: str, options) -> str:

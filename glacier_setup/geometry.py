@@ -127,7 +127,7 @@ def terminus_geometry(cfg: Config) -> Geometry:
     ``groove_spacing`` m (the first centred half a spacing behind the front).
     The ice is grounded (base = bed). Undercuts from [undercut] become notches.
     """
-    s, t, u = cfg.scene, cfg.terminus, cfg.undercut
+    s, t = cfg.scene, cfg.terminus
     L, W = s.length, s.width
     x = _axis(0.0, L, t.grid_spacing)
     y = _axis(0.0, W, t.grid_spacing)

@@ -39,6 +39,17 @@ class GridError(ValueError):
     """A gridded input that cannot be used as it is."""
 
 
+def open_problem(exc: OSError, path, what: str) -> str:
+    """A one-line message for a file that cannot be opened (missing, a folder, not readable)."""
+    if isinstance(exc, FileNotFoundError):
+        return f"{what} not found: {path}"
+    if isinstance(exc, IsADirectoryError):
+        return f"{what} path is a directory: {path}"
+    if isinstance(exc, PermissionError):
+        return f"{what} is not readable (permission denied): {path}"
+    return f"{what} cannot be opened: {path}: {exc.strerror or exc}"
+
+
 @dataclass
 class Grid:
     """Fields on a regular grid: ``fields[name]`` has shape (len(y), len(x))."""
@@ -120,14 +131,10 @@ def read_hidem(path: str | Path) -> Grid:
                 elif len(vals) != ncols:
                     raise GridError(f"{src}:{lineno}: {len(vals)} columns where earlier rows have {ncols}")
                 rows.append(vals)
-    except FileNotFoundError:
-        raise GridError(f"geometry file not found: {src}") from None
-    except PermissionError:
-        raise GridError(f"geometry file is not readable (permission denied): {src}") from None
-    except IsADirectoryError:
-        raise GridError(f"geometry path is a directory: {src}") from None
     except UnicodeDecodeError:
         raise GridError(f"{src}: not a text file (is it NetCDF/HDF5? set grid.format)") from None
+    except OSError as exc:
+        raise GridError(open_problem(exc, src, "geometry file")) from None
     if not rows:
         raise GridError(f"{src}: no data rows")
     a = np.asarray(rows, dtype=float)
@@ -274,12 +281,8 @@ def _head(path: Path) -> bytes:
     try:
         with open(path, "rb") as fh:
             return fh.read(8)
-    except FileNotFoundError:
-        raise GridError(f"geometry file not found: {path}") from None
-    except PermissionError:
-        raise GridError(f"geometry file is not readable (permission denied): {path}") from None
-    except IsADirectoryError:
-        raise GridError(f"geometry path is a directory: {path}") from None
+    except OSError as exc:
+        raise GridError(open_problem(exc, path, "geometry file")) from None
 
 
 # --------------------------------------------------------------------------

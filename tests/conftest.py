@@ -6,7 +6,6 @@ blocks in YADE subprocesses (seconds); ``slow`` validation (minutes, run by
 """
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 

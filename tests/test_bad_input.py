@@ -1,7 +1,6 @@
 """Bad input (issue 7): one clear line per problem, exit code 2, no traceback, no run folder."""
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from conftest import hidem

@@ -1,15 +1,12 @@
 """Geometry sources, undercuts, smoothing, grid readers and their errors (no YADE)."""
 from __future__ import annotations
 
-import math
-
 import h5py
 import numpy as np
 import pytest
 
 from glacier_setup.geometry import GeometryError, build_geometry, median_smooth
 from glacier_setup.gridio import GridError, bilinear, read_grid, read_hdf5, read_hidem, read_netcdf, read_raster
-from glacier_setup.lattice import LAYER_SPACING
 from glacier_setup.packing import build_packing, fill_geometry, ice_volume
 
 

@@ -157,7 +157,6 @@ def uniaxial_block(lattice: str = "hcp", d: float = 1.0, size=(16, 8, 8), axis: 
     pos = box_positions(lattice, d, L, W, H, even_rows=(axis == 0 and lattice == "hcp"))
     pk = packing_from_positions(cfg, pos)
     sim = _sim(cfg, pk)
-    O = sim.O
     c = pos[:, axis]
     h_axis = d if axis == 0 else (math.sqrt(3) / 2 * d if axis == 1 else LAYER_SPACING[lattice] * d)
     # end planes: along x the rows are staggered by d/2, so take the first site of every row
@@ -210,7 +209,6 @@ def wave(d: float = 1.0, length: int = 120, section: int = 4, v0: float = 0.01) 
     pos = box_positions("hcp", d, L, section * d, section * d)
     pk = packing_from_positions(cfg, pos)
     sim = _sim(cfg, pk)
-    O = sim.O
     x = pos[:, 0]
     end = np.flatnonzero(x < x.min() + 0.5 * d)
     sim.block(end, "x")
@@ -364,7 +362,6 @@ def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_ti
     pos = box_positions(lattice, d, L, W, H, even_rows=lattice == "hcp")
     pk = packing_from_positions(cfg, pos)
     sim = _sim(cfg, pk)
-    O = sim.O
     x = pos[:, 0]
     lo = np.flatnonzero(x < x.min() + 0.75 * d)  # first site of every (staggered) row
     hi = np.flatnonzero(x > x.max() - 0.75 * d)
@@ -544,7 +541,6 @@ def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
                              "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.set_velocities([0], (v0, 0, 0))
     C = cfg.drag.water * d * d
     tau = pk.mass / C
@@ -566,7 +562,6 @@ def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) ->
                              "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    O = sim.O
     v0 = float(sim.state()["vel"][0, 2])
     t0 = sim.time
     while sim.time < duration:

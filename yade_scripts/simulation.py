@@ -471,15 +471,6 @@ class Simulation:
         """Axial strain of every bond (broken ones too: crevasse opening) (1)."""
         return ph.bond_strain(self.state()["pos"], self.bonds, self.length0, self.box)
 
-    def elastic_energy(self) -> float:
-        """Elastic energy stored in YADE's bonds and contacts (J)."""
-        e = float(self.law_coh.elasticEnergy())
-        try:
-            e += float(self.law_mindlin.normElastEnergy()) + float(self.law_mindlin.shearEnergy)
-        except Exception:  # energies of Mindlin are only kept with calcEnergy
-            pass
-        return e
-
     # ------------------------------------------------------------------ external forces
     def _apply_perm_forces(self, idx: np.ndarray) -> None:
         F = self.perm_force
