@@ -58,6 +58,8 @@ def knob_runs() -> dict:
             ("viscous every step", dict(EXACT, **{"fracture.check_interval": 10, "drag.update_interval": 10})),
             ("viscous every 5 steps", {"fracture.check_interval": 10, "drag.update_interval": 10,
                                        "damping.mode": "viscous", "damping.interval": 5}),
+            ("viscous every 10 steps", {"fracture.check_interval": 10, "drag.update_interval": 10,
+                                        "damping.mode": "viscous", "damping.interval": 10}),
             ("non-viscous (newton 0.2)", {"fracture.check_interval": 10, "drag.update_interval": 10,
                                           "damping.mode": "newton"}),
             ("contact damping only", {"fracture.check_interval": 10, "drag.update_interval": 10,
@@ -110,9 +112,16 @@ def stability_runs(scene: str) -> list:
 # running
 # --------------------------------------------------------------------------
 
+#: Every run states these knobs explicitly (the values the runs were made with), so that the
+#: runs keep their meaning when configs/defaults.toml later changes its defaults.
+PINNED = {"run.dt": "auto", "run.dt_safety": 0.5, "fracture.check_interval": 10, "drag.update_interval": 10,
+          "damping.mode": "viscous", "damping.interval": 1, "damping.pair_ratio": 0.05, "settle.mode": "physical",
+          "fracture.max_overload": 10.0}
+
+
 def resolve(scene: str, over: dict) -> dict:
-    """Turn symbolic values (dt = "critical*r") into numbers."""
-    over = dict(over)
+    """Pinned knobs, then the run's own; symbolic values (dt = "critical*r") become numbers."""
+    over = dict(PINNED, **over)
     dt = over.get("run.dt")
     if isinstance(dt, str) and dt.startswith("critical*"):
         from yade_scripts.runner import prepare

@@ -186,7 +186,7 @@ class Run:
         self.last_checkpoint_wall = time.perf_counter()
         self.last_good = None
 
-    # ---- schedule (in steps)
+    # ---- schedule (health checks every 20 steps; series, frames and fracture by simulated time)
     def _schedule(self):
         cfg = self.cfg
         self.health_every = 20
@@ -234,7 +234,8 @@ class Run:
 
     def _attrs(self) -> dict:
         cfg = self.cfg
-        return dict(dt=self.sim.dt, sea_level=cfg.water.sea_level, particle_diameter=self.pk.diameter,
+        # dt: the run's time step (the fracture phase; settle.mode = "fast" settles with a larger one)
+        return dict(dt=self.sim.dt_run, sea_level=cfg.water.sea_level, particle_diameter=self.pk.diameter,
                     config=cfg.to_toml(), lattice=self.pk.lattice, fracture_after_time=cfg.fracture.after_time,
                     water_enabled=cfg.water.enabled,
                     front_x=float(self.pk.geometry.front_x) if self.pk.geometry.front_x is not None else np.nan)
