@@ -214,11 +214,16 @@ def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=N
     if v is None:
         ax.text(0.5, 0.5, "needs at least two frames", transform=ax.transAxes, ha="center")
     else:
+        from matplotlib.colors import LogNorm
+
         speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
-        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=speed, s=12, cmap="viridis", lw=0,
-                        vmin=0, vmax=max(float(np.percentile(speed, 98)), 1e-9))
+        # a log scale: the slowly settling ice and fast broken-off pieces are both readable
+        hi = max(float(speed.max()), 1e-6)
+        lo = max(float(np.percentile(speed, 2)), hi * 1e-6, 1e-6)
+        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=np.clip(speed, lo, hi), s=12, cmap="viridis",
+                        lw=0, norm=LogNorm(vmin=lo, vmax=max(hi, lo * 1.01)))
         cb = ax.figure.colorbar(sc, ax=ax, shrink=0.8)
-        cb.set_label("horizontal surface speed (m/day)")
+        cb.set_label("horizontal surface speed (m/day, log scale)")
         _plan_axes(ax, rd, v["position"])
         ax.set_title(title or f"Surface velocity, mean over {v['t0']:.1f}-{v['t1']:.1f} s")
     if own:
