@@ -29,6 +29,7 @@ import csv
 import json
 import sys
 import time
+import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -43,14 +44,23 @@ from postprocess.runfolder import RunData, atomic_write_text  # noqa: E402
 REF = {"run.dt": 1e-4, "fracture.check_interval": 1, "drag.update_interval": 1, "damping.mode": "viscous",
        "damping.interval": 1}
 EXACT = {"fracture.check_interval": 1, "drag.update_interval": 1, "damping.mode": "viscous", "damping.interval": 1}
+#: The demo's reference is everything exact at 0.1 x the critical step (4.8e-4 s at d = 10 m): the seed's
+#: 1e-4 s is 0.02 x critical there and needs ~150k steps (about 2.5 h here). On the block (d = 2 m) 1e-4 s is
+#: 0.10 x critical, and 1e-4 s and 5e-5 s give the same broken bonds, so 0.1 x critical is converged.
+REFS = {"block": REF, "demo": dict(EXACT, **{"run.dt": "auto", "run.dt_safety": 0.1})}
+#: Runs listed in the charts but too expensive to run here: reported from their (resumable) folders if present,
+#: with the wall time extrapolated from the simulated time reached ("hidem run --resume DIR" finishes them).
+NOT_RUN_HERE = {"demo_time_step_dt_1e-4_seed"}
 
 SCENES = {"demo": ROOT / "configs" / "demo.toml", "block": ROOT / "configs" / "bench_block.toml"}
 
 
-def knob_runs() -> dict:
-    """{knob: [(label, overrides)]} for the speed-accuracy charts (applied to each scene)."""
+def knob_runs(scene: str) -> dict:
+    """{knob: [(label, overrides)]} for the speed-accuracy charts of one scene."""
+    first = [("dt 1e-4 (ref)", REF)] if scene == "block" else [("auto x0.1 (ref)", REFS[scene]),
+                                                               ("dt 1e-4 (seed)", REF)]
     return {
-        "time step": [("dt 1e-4 (ref)", REF)] + [
+        "time step": first + [
             (f"auto x{s}", dict(EXACT, **{"run.dt": "auto", "run.dt_safety": s})) for s in (0.25, 0.5, 0.8)],
         "breakage check interval": [
             (f"k={k}", dict(EXACT, **{"fracture.check_interval": k})) for k in (1, 2, 5, 10, 50)],
@@ -72,6 +82,13 @@ def knob_runs() -> dict:
             ("fast settling", dict(EXACT, **{"fracture.check_interval": 10, "drag.update_interval": 10,
                                              "settle.mode": "fast"})),
         ],
+        # broken bonds converge only for dt <~ 0.1 x critical (time-step chart of the block), while settling
+        # needs no such step: settle fast at 0.9 x critical, then fracture at a small step
+        "two-phase step (fast settling, small fracture step)": [
+            (f"fast settle, then auto x{s}", {"fracture.check_interval": 10, "drag.update_interval": 10,
+                                              "damping.mode": "viscous", "damping.interval": 5,
+                                              "settle.mode": "fast", "run.dt": "auto", "run.dt_safety": s})
+            for s in (0.25, 0.1)],
     }
 
 
@@ -100,7 +117,8 @@ def stability_runs(scene: str) -> list:
         out.append((f"dt = {r} x critical", {"run.dt_safety": 1.0, "run.dt": f"critical*{r}",
                                               "run.allow_unstable_dt": True}, "time step"))
     for k in (10, 50, 200, 1000):
-        out.append((f"check every {k}", {"fracture.check_interval": k}, "check interval"))
+        out.append((f"check every {k}", {"fracture.check_interval": k, "fracture.max_overload": 3.0},
+                    "check interval"))
     for ratio in (0.0, 0.01, 0.05):
         over = {"damping.pair_ratio": ratio, "drag.air": 0.0, "drag.water": 0.0, "bed.friction": 0.0,
                 "run.settle_ratio": 10.0}
@@ -204,7 +222,9 @@ def load_run(run_dir: Path) -> dict | None:
                    wall=float(m.get("wall_time_s", np.nan)), setup=float(m.get("setup_time_s", np.nan)),
                    status=m.get("status"), failure=m.get("failure"), n_particles=rd.manifest.get("n_particles"),
                    dt=float(rd.attrs["dt"]), max_overload=m.get("max_overload"),
-                   ke_drop=m.get("kinetic_energy_drop_at_fracture"))
+                   median_overload=m.get("median_overload"),
+                   ke_drop=m.get("kinetic_energy_drop_at_fracture"),
+                   t_sim=float(m.get("simulated_time") or 0.0), duration=float(tomllib.loads(str(rd.attrs["config"]))["run"]["duration"]))
         t_frac = float(rd.attrs.get("fracture_after_time", np.nan))
         times = rd.frame_times()
         if len(times):
@@ -294,25 +314,33 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
     csv_rows = []
     for scene in scenes:
         ref = load_run(runs / run_id(scene, "ref", "ref"))
+        ref_over = REFS[scene]
         if ref is None:
             lines += [f"## {scene}: reference run missing", ""]
             continue
         lines += [f"## Speed against accuracy: {scene} ({ref['n_particles']} particles)", "",
-                  f"Reference: dt = 1e-4 s, breakage check every step, zones every step, viscous pair damping every "
+                  f"Reference: dt = {ref['dt']:.3g} s"
+                  + (" (0.1 x the critical step; the seed's 1e-4 s is 0.02 x critical here, see the time-step "
+                     "chart)" if scene == "demo" else " (the seed's)")
+                  + f", breakage check every step, zones every step, viscous pair damping every "
                   f"step; {ref['wall']:.0f} s of stepping, broken bonds {100 * ref['broken'].mean():.2f} %"
                   + (f", tip deflection at the fracture time {ref['tip_deflection']:.4f} m" if scene == "block" else "")
                   + ".", ""]
-        groups = dict(knob_runs())
+        groups = dict(knob_runs(scene))
         groups["particle size"] = size_runs(scene)
         if domain_runs(scene):
             groups["domain (model no more than needed)"] = domain_runs(scene)
         for group, items in groups.items():
             rows = []
             for label, over in items:
-                rid = run_id(scene, "ref", "ref") if over is REF else run_id(scene, group, label)
+                rid = run_id(scene, "ref", "ref") if over is ref_over else run_id(scene, group, label)
                 r = load_run(runs / rid)
                 if r is None:
                     continue
+                if r["status"] != "completed" and rid in NOT_RUN_HERE and r["t_sim"] > 0:
+                    # not finished here: cost extrapolated from the simulated time reached, errors up to there
+                    label = f"{label}: {r['t_sim']:.1f} of {r['duration']:g} s run, cost extrapolated"
+                    r = dict(r, wall=r["wall"] * r["duration"] / r["t_sim"])
                 row = dict(scene=scene, group=group, label=label, wall=r["wall"], status=r["status"],
                            speedup=ref["wall"] / r["wall"] if r["wall"] else np.nan, dt=r["dt"],
                            n_particles=r["n_particles"], **errors(r, ref))
@@ -383,7 +411,7 @@ def step_section(img_dir: Path) -> list:
 
 def stability_section(scene: str, runs: Path) -> list:
     out = [f"### Stability map: {scene}", "",
-           "| case | probes | outcome | how the code stopped | max bond overload (x eps_c) | KE drop before fracture |",
+           "| case | probes | outcome | how the code stopped | median / max bond overload (x eps_c) | KE drop before fracture |",
            "|---|---|---|---|---|---|"]
     n = 0
     for label, over, what in stability_runs(scene):
@@ -392,7 +420,8 @@ def stability_section(scene: str, runs: Path) -> list:
             continue
         n += 1
         how = "-" if not r["failure"] else f"exit 3: {r['failure'].get('kind')}: {r['failure']['reason']}"
-        out.append(f"| {label} | {what} | {r['status']} | {how} | {fmt(r['max_overload'], nd=2)} | "
+        out.append(f"| {label} | {what} | {r['status']} | {how} | {fmt(r.get('median_overload'), nd=2)} / "
+                   f"{fmt(r['max_overload'], nd=2)} | "
                    f"{fmt(r['ke_drop'], nd=3) if r['ke_drop'] is not None else '-'} |")
     return (out + [""]) if n else []
 
@@ -409,13 +438,13 @@ def main(argv=None) -> int:
     scenes = a.only or sorted(SCENES)
     jobs = []
     for scene in scenes:
-        jobs.append((scene, run_id(scene, "ref", "ref"), REF))
-        groups = dict(knob_runs())
+        jobs.append((scene, run_id(scene, "ref", "ref"), REFS[scene]))
+        groups = dict(knob_runs(scene))
         groups["particle size"] = size_runs(scene)
         groups["domain (model no more than needed)"] = domain_runs(scene)
         for group, items in groups.items():
             for label, over in items:
-                if over is not REF:
+                if over is not REFS[scene] and run_id(scene, group, label) not in NOT_RUN_HERE:
                     jobs.append((scene, run_id(scene, group, label), over))
         for label, over, _ in stability_runs(scene):
             jobs.append((scene, run_id(scene, "stability", label), over))

@@ -281,8 +281,10 @@ def test_energy_balance(mode):
 
 @pytest.mark.slow
 def test_automatic_step_is_stable_for_1e5_steps():
-    """At run.dt = "auto" (0.5 x critical) a block with the full physics runs 1e5 steps without blowing up."""
-    r = run_experiment("long_stability", steps=100000)
+    """At 0.9 x the critical step (the largest automatic step: fast settling) a block with the full physics
+    runs 1e5 steps without blowing up (the explicit scheme is stable below 1 x critical)."""
+    r = run_experiment("long_stability", steps=100000, dt_safety=0.9)
+    assert r["dt"] == pytest.approx(0.9 * r["dt_critical"])
     assert r["stable"], r["reason"]
     assert r["steps"] >= 100000
     assert r["max_speed"] < 1.0  # a block settling on its bed: no runaway

@@ -719,16 +719,18 @@ def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, no
                 broken_at_end=int(sim.broken.sum()) - n_cut)
 
 
-def long_stability(steps: int = 100000, d: float = 2.0) -> dict:
-    """A small block on a flat bed, half in water, at the automatic step for ``steps`` steps.
+def long_stability(steps: int = 100000, d: float = 2.0, dt_safety: float = 0.9) -> dict:
+    """A small block on a flat bed, half in water, at ``dt_safety`` x the critical step for ``steps`` steps.
 
     Full default physics (gravity, buoyancy, drag, viscous damping, breakage).
+    The default 0.9 is the largest automatic step the code uses (settle.dt_safety
+    of the fast settling phase); run.dt_safety is smaller.
     Returns the largest speed and kinetic energy seen and whether the health
     checks (NaN, runaway speed, leaving the domain) stayed quiet.
     """
     cfg = load_config(None, [f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
                              "water.sea_level=5", "bed.kind=flat", "bed.z=0", "fracture.after_time=0",
-                             "run.duration=1000", "particles.min_layers=3"])
+                             "run.duration=1000", "particles.min_layers=3", f"run.dt_safety={dt_safety}"])
     from glacier_setup.packing import build_packing
 
     pk = build_packing(cfg)

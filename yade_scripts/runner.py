@@ -280,7 +280,7 @@ class Run:
             self.manifest.update(n_steps=sim.iter, simulated_time=sim.time, wall_time_s=self.wall_stepping,
                                  broken_bonds=int(sim.broken.sum()),
                                  broken_percent=100.0 * float(sim.broken.sum()) / M,
-                                 max_overload=sim.max_overload,
+                                 max_overload=sim.max_overload, median_overload=sim.median_overload,
                                  python_time_s=sim.timings["python"])
         write_manifest(self.dir, self.manifest)
 
@@ -297,6 +297,7 @@ class Run:
                  touching=sim.touching,
                  drag_coef=sim.drag_coef, perm_force=sim.perm_force, loads=sim.loads,
                  fracture_on=np.array(sim.fracture_on), dissipated_viscous=np.array(sim.dissipated["viscous"]),
+                 max_overload=np.array(sim.max_overload), median_overload=np.array(sim.median_overload),
                  frame_index=np.array(self.frame_index), wall_stepping=np.array(self.wall_stepping),
                  **{f"series_{k}": np.asarray(v) for k, v in self.series.items()})
         final = self.dir / name
@@ -324,6 +325,9 @@ class Run:
         sim.loads[:] = npz["loads"]
         sim.fracture_on = bool(npz["fracture_on"])
         sim.dissipated["viscous"] = float(npz["dissipated_viscous"])
+        for key in ("max_overload", "median_overload"):  # absent in checkpoints of earlier versions
+            if key in npz:
+                setattr(sim, key, float(npz[key]))
         sim._laplacian = None
         self.frame_index = int(npz["frame_index"])
         self.wall_stepping = float(npz["wall_stepping"])

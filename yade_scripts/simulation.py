@@ -124,6 +124,7 @@ class Simulation:
         self.fracture_on = False
         self.fast_settling = False
         self._below_at_last_check = None
+        self.median_overload = 0.0  # largest median overload of >= 5 bonds broken at one check
         self.max_overload = 0.0   # largest (eps + w theta) / eps_c of a bond broken by the combined rule
         self.loads = np.zeros((self.N, 3))
         self.perm_force = np.zeros((self.N, 3))
@@ -634,14 +635,20 @@ class Simulation:
         self._below_at_last_check = np.zeros(len(self.bonds), dtype=bool)
         self._below_at_last_check[intact[~over]] = True
         if fresh is not None and fresh.any():
-            worst = float(load[fresh].max()) / cfg.strain_threshold
-            self.max_overload = max(self.max_overload, worst)
-            if cfg.max_overload > 0 and worst > cfg.max_overload:
-                raise UnstableError(
-                    f"a bond was loaded to {worst:.2f} x eps_c before the breakage check at t = {self.time:.6g} s "
-                    f"(step {self.iter}): fracture.check_interval = {cfg.check_interval} steps is too long",
-                    f"use a smaller fracture.check_interval (1 checks every step), or raise fracture.max_overload "
-                    f"= {cfg.max_overload}")
+            loads = load[fresh] / cfg.strain_threshold
+            self.max_overload = max(self.max_overload, float(loads.max()))
+            # a lone bond hit by an impact can jump far past eps_c within one interval; a check interval
+            # that is too long shows as a typical (median) overload of many bonds breaking at one check
+            if len(loads) >= 5:
+                typical = float(np.median(loads))
+                self.median_overload = max(self.median_overload, typical)
+                if cfg.max_overload > 0 and typical > cfg.max_overload:
+                    raise UnstableError(
+                        f"{len(loads)} bonds were loaded to {typical:.2f} x eps_c (median) before the breakage check "
+                        f"at t = {self.time:.6g} s (step {self.iter}): fracture.check_interval = "
+                        f"{cfg.check_interval} steps is too long",
+                        f"use a smaller fracture.check_interval (1 checks every step), or raise "
+                        f"fracture.max_overload = {cfg.max_overload}")
         O, CohFrictPhys = self.O, self.w.CohFrictPhys
         newly = []
         for k in intact[over]:

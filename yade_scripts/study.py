@@ -78,6 +78,20 @@ def _cost(s: dict) -> float:
     return 1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1)
 
 
+def measured_memory_per_particle() -> float | None:
+    """Marginal memory per particle (bytes) measured by benchmarks/bench_step.py at its largest block, or None."""
+    path = ROOT / "benchmarks" / "results" / "step.csv"
+    if not path.exists():
+        return None
+    import csv
+
+    rows = list(csv.DictReader(path.open()))
+    if not rows:
+        return None
+    big = max(rows, key=lambda r: int(r["n_particles"]))
+    return float(big["marginal_memory_bytes_per_particle"])
+
+
 def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
     """Particles and cost of the seed's sizes on configs/study/bowdoin_full.toml, from the measured scaling."""
     from glacier_setup.config import load_config
@@ -86,6 +100,7 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
 
     base = load_config(ROOT / "configs" / "study" / "bowdoin_full.toml", ["particles.diameter=10"])
     n10 = build_packing(base).n_particles  # built at 10 m, scaled by (10/d)^3
+    mem = measured_memory_per_particle()
     out = []
     for d in (4.0, 3.5, 3.0, 2.5, 1.75):
         cfg = base.replace(**{"particles.diameter": d})
@@ -98,7 +113,7 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
             steps = cfg.run.duration / dt
             core_h = n * steps * us_per_particle_step * 1e-6 / 3600.0
             out.append(dict(d=d, particles=n, dt_label=label, dt=dt, steps=steps, core_hours=core_h,
-                            memory_GB=n * 7e3 / 2 ** 30))
+                            memory_GB=None if mem is None else n * mem / 2 ** 30))
     return out
 
 
@@ -198,11 +213,13 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               "the waterline notch; `configs/sweeps/seed_particle_size.toml` runs it at the seed's sizes. Cost "
               f"estimated from the cost measured above ({c:.2f} us per particle-step on one core, single-thread, "
               "full physics) times particles times steps, assuming linear scaling (docs/performance.md); memory at "
-              "about 7 kB per particle (YADE's bodies, bonds and contacts).", "",
+              + (f"{measured_memory_per_particle() / 1e3:.1f} kB per particle (the marginal memory measured by "
+                 "benchmarks/bench_step.py: YADE's bodies, bonds and contacts plus the Python arrays)."
+                 if measured_memory_per_particle() else "memory not estimated (run benchmarks/bench_step.py)."), "",
               "| d (m) | particles | dt | steps for 15 s | core-hours | memory (GB) |", "|---|---|---|---|---|---|"]
         for e in seed_size_estimates(c):
             L.append(f"| {e['d']:g} | {e['particles'] / 1e6:.1f} M | {e['dt_label']} ({e['dt']:.2g} s) | "
-                     f"{e['steps']:.3g} | {e['core_hours']:.3g} | {e['memory_GB']:.0f} |")
+                     f"{e['steps']:.3g} | {e['core_hours']:.3g} | {_fmt(e['memory_GB'], 0)} |")
         L += ["", "HiDEM's Fortran/MPI code ran its 111,719-particle test case at about 1.4 us per particle-step per "
               "core on this machine (shared/docs/yade_notes.md); YADE's cohesive step is of the same order "
               "(docs/performance.md), and its OpenMP parallelism stays within one node.", ""]

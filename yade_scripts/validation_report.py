@@ -136,8 +136,8 @@ CHECKS = [
     ("energy_newton", "Energy", "W_gravity vs kinetic + elastic + dissipated (non-viscous)", "energy",
      dict(mode="newton"), lambda r: r["kinetic"] + r["elastic"] + r["dissipated"], lambda r: r["gravity_work"],
      ("rel", 0.02), "energy balance", "issue 4, item 8", False),
-    ("long_stable", "Stability", "1e5 steps at the automatic dt: largest speed (m/s)", "long_stability",
-     dict(steps=100000), lambda r: r["max_speed"] if r["stable"] else float("inf"), lambda r: 0.0,
+    ("long_stable", "Stability", "1e5 steps at 0.9 x critical (fast settling's step): largest speed (m/s)",
+     "long_stability", dict(steps=100000, dt_safety=0.9), lambda r: r["max_speed"] if r["stable"] else float("inf"), lambda r: 0.0,
      ("below", 1.0), "stays bounded", "issue 4, item 9", True),
 ]
 
