@@ -69,7 +69,7 @@ def worker(n: int, threads: int, steps: int) -> dict:
     full_engines = list(O.engines)
     bare_engines = [e for e in full_engines if type(e).__name__ != "LinearDragEngine"]
     res = dict(n_particles=pk.n_particles, n_bonds=pk.n_bonds, threads=threads, setup_s=setup, dt=sim.dt,
-               packing_s=pk.timings["total"])
+               packing_s=pk.timings["total"], default_damping_interval=cfg.damping.interval)
 
     def run_full():
         for _ in range(steps):

@@ -9,8 +9,11 @@ that already completed is reused, so the command can be re-run or resumed.
 
 Errors against the reference:
 
-* kinetic energy: mean KE in 0.5 s windows, the largest relative difference
-  over all windows (the whole curve, settling and fracture);
+* kinetic energy: mean KE in 0.5 s windows; in the settling phase the
+  largest relative difference of a window (fast settling changes this curve
+  on purpose), in the fracture phase the relative L1 difference of the curve
+  (sum |KE - KE_ref| / sum KE_ref) and the shift of its peak (calving is a
+  threshold event: its timing is what moves);
 * broken bonds: relative difference of the broken-bond percentage at the end;
 * crevasse map: Jaccard overlap of the sets of broken bonds (1 = identical);
 * block: relative error of the tip deflection (mean vertical displacement of
@@ -226,6 +229,7 @@ def load_run(run_dir: Path) -> dict | None:
                    ke_drop=m.get("kinetic_energy_drop_at_fracture"),
                    t_sim=float(m.get("simulated_time") or 0.0), duration=float(tomllib.loads(str(rd.attrs["config"]))["run"]["duration"]))
         t_frac = float(rd.attrs.get("fracture_after_time", np.nan))
+        out["t_frac"] = t_frac
         times = rd.frame_times()
         if len(times):
             k = int(np.argmin(np.abs(times - t_frac)))
@@ -250,14 +254,23 @@ def errors(run: dict, ref: dict) -> dict:
     a = windowed(run["time"], run["ke"], 0.5, T)
     b = windowed(ref["time"], ref["ke"], 0.5, T)
     ok = np.isfinite(a) & np.isfinite(b) & (b > 0)
-    ke_err = float(np.max(np.abs(a[ok] / b[ok] - 1))) if ok.any() else np.nan
+    t0 = np.arange(len(a)) * 0.5  # window starts
+    t_frac = ref.get("t_frac", np.inf)
+    # settling: the largest relative difference of a 0.5 s window (fast settling differs on purpose)
+    early = ok & (t0 < t_frac - 1e-9)
+    ke_settle = float(np.max(np.abs(a[early] / b[early] - 1))) if early.any() else np.nan
+    # fracture phase: relative L1 difference of the curve (sum |a - b| / sum b over the windows), and the
+    # shift of its peak: calving is a threshold event, and its timing is what moves between settings
+    late = ok & (t0 >= t_frac - 1e-9)
+    ke_frac = float(np.sum(np.abs(a[late] - b[late])) / np.sum(b[late])) if late.any() else np.nan
+    shift = float(t0[late][np.argmax(a[late])] - t0[late][np.argmax(b[late])]) if late.any() else np.nan
     pa, pb = 100 * run["broken"].mean(), 100 * ref["broken"].mean()
     if run["broken"].shape == ref["broken"].shape:
         union = np.sum(run["broken"] | ref["broken"])
         jac = float(np.sum(run["broken"] & ref["broken"]) / union) if union else 1.0
     else:  # another packing (particle size, domain): bond-by-bond overlap is undefined
         jac = np.nan
-    out = dict(ke_error=ke_err, broken_percent=pa, broken_error=abs(pa - pb) / pb if pb > 0 else np.nan,
+    out = dict(ke_error=ke_settle, ke_error_fracture=ke_frac, peak_shift=shift, broken_percent=pa, broken_error=abs(pa - pb) / pb if pb > 0 else np.nan,
                crevasse_overlap=jac)
     if "tip_deflection" in run and "tip_deflection" in ref and ref["tip_deflection"]:
         out["tip_error"] = abs(run["tip_deflection"] / ref["tip_deflection"] - 1)
@@ -310,6 +323,7 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
              "(YADE plus the Python-side physics), measured in the runs themselves; timings on a shared machine "
              "vary by up to 2x, so compare points within one chart. CSV files of every table are in "
              "`docs/performance/`.", ""]
+    summary_at = len(lines)
     lines += step_section(img_dir)
     csv_rows = []
     for scene in scenes:
@@ -348,19 +362,22 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
             if not rows:
                 continue
             csv_rows += rows
-            err_keys = [("ke_error", "kinetic energy error (%)"), ("broken_error", "broken-bond % error (%)"),
+            err_keys = [("ke_error", "settling KE error, worst 0.5 s window (%)"),
+                        ("ke_error_fracture", "fracture-phase KE curve error, L1 (%)"),
+                        ("broken_error", "broken-bond % error (%)"),
                         ("crevasse_overlap", "broken-bond overlap (1 = same)")]
             if scene == "block":
                 err_keys.append(("tip_error", "tip deflection error (%)"))
             png = img_dir / f"{scene}_{run_id('', '', group).strip('_')}.png"
             chart(png, f"{scene}: {group}", rows, ref["wall"], err_keys)
             lines += [f"### {group}", "", f"![{scene} {group}](performance/{png.name})", "",
-                      "| setting | dt (s) | wall (s) | speed-up vs ref | KE error | broken % | broken error | overlap |"
-                      + (" tip error |" if scene == "block" else ""),
-                      "|---|---|---|---|---|---|---|---|" + ("---|" if scene == "block" else "")]
+                      "| setting | dt (s) | wall (s) | speed-up vs ref | settling KE error | fracture KE error (L1) | "
+                      "KE peak shift (s) | broken % | broken error | overlap |" + (" tip error |" if scene == "block" else ""),
+                      "|---|---|---|---|---|---|---|---|---|---|" + ("---|" if scene == "block" else "")]
             for r in rows:
                 lines.append(f"| {r['label']} | {r['dt']:.3g} | {r['wall']:.0f} | {r['speedup']:.1f}x | "
-                             f"{fmt(r['ke_error'], True)} | {r['broken_percent']:.2f} | {fmt(r['broken_error'], True)} | "
+                             f"{fmt(r['ke_error'], True)} | {fmt(r['ke_error_fracture'], True)} | "
+                             f"{fmt(r['peak_shift'], nd=1)} | {r['broken_percent']:.2f} | {fmt(r['broken_error'], True)} | "
                              f"{fmt(r['crevasse_overlap'], nd=2)} |" + (f" {fmt(r.get('tip_error'), True, 2)} |"
                                                                    if scene == "block" else ""))
             lines.append("")
@@ -371,7 +388,72 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
             w = csv.DictWriter(fh, fieldnames=keys)
             w.writeheader()
             w.writerows(csv_rows)
+    lines[summary_at:summary_at] = summary_section(csv_rows)
     atomic_write_text(out_md, "\n".join(lines) + "\n")
+
+
+#: The shipped defaults (configs/defaults.toml) as a row of the charts.
+DEFAULT_ROW = ("two-phase step (fast settling, small fracture step)", "fast settle, then auto x0.1")
+#: Rows at one dt whose settings should not change the answer: their spread is the run-to-run noise floor.
+NOISE_ROWS = [("breakage check interval", f"k={k}") for k in (1, 2, 5, 10)] + [
+    ("drag/buoyancy update interval", f"every {n}") for n in (1, 10, 50)]
+
+
+def summary_section(rows: list) -> list:
+    """The targets of the speed-accuracy work, as measured (from the chart rows and step.csv)."""
+    out = ["## Summary: defaults and targets", "",
+           "Shipped defaults (`configs/defaults.toml`), chosen from the charts below: settle fast (0.9 x the "
+           "critical step, non-viscous damping 0.5) until `fracture.after_time`, then the physical settings at "
+           "0.1 x the critical step, viscous pair damping every 5 steps, combined breakage check every 10 steps, "
+           "drag zones re-binned every 10 steps. Why: on the block, broken bonds converge only for dt <= 0.1 x "
+           "critical (0.25 x breaks 1.6 x and 0.5 x 2.7 x as many bonds: spurious fragmentation of the falling "
+           "piece), while settling needs no small step; damping every 5 steps and k = 10 are within the noise.",
+           ""]
+    by = {(r["scene"], r["group"], r["label"].split(":")[0]): r for r in rows}
+    step = ROOT / "benchmarks" / "results" / "step.csv"
+    if step.exists():
+        srows = list(csv.DictReader(open(step)))
+        near = [r for r in srows if r["threads"] == "2"]
+        if near:
+            r10 = min(near, key=lambda r: abs(int(r["n_particles"]) - 10000))
+            out.append(f"* **Cost per step** ({r10['n_particles']} particles, 2 threads, same process): default "
+                       f"physics x{float(r10['viscous5_ratio']):.2f} the bare YADE cohesive step (target <= 1.3: "
+                       f"{'met' if float(r10['viscous5_ratio']) <= 1.3 else 'missed'}); non-viscous damping "
+                       f"x{float(r10['newton_ratio']):.2f}, viscous damping every step x{float(r10['viscous_ratio']):.2f}. "
+                       f"The excess is the Python side (velocity write-back body by body, because YADE's bulk setter "
+                       f"leaks memory) and does not use the second thread.")
+        for th in ("1", "2"):
+            t = sorted((r for r in srows if r["threads"] == th), key=lambda r: int(r["n_particles"]))
+            if len(t) >= 2:
+                c = [float(r["viscous5_us_per_particle_step"]) for r in t]
+                b = [float(r["bare_us_per_particle_step"]) for r in t]
+                out.append(f"* **Scaling** ({th} thread(s), {t[0]['n_particles']} to {t[-1]['n_particles']} "
+                           f"particles): default {' / '.join(f'{x:.2f}' for x in c)} us per particle-step "
+                           f"(max/min x{max(c) / min(c):.2f}; target within 30 %); bare YADE "
+                           f"{' / '.join(f'{x:.2f}' for x in b)} (x{max(b) / min(b):.2f}).")
+        if srows:
+            out.append(f"* **Memory**: {float(srows[-1]['marginal_memory_bytes_per_particle']) / 1024:.1f} kB per "
+                       f"additional particle (peak RSS {float(srows[-1]['peak_memory_MB']):.0f} MB at "
+                       f"{srows[-1]['n_particles']} particles).")
+    for scene in ("demo", "block"):
+        d = by.get((scene, *DEFAULT_ROW))
+        if d is None:
+            continue
+        seed = by.get((scene, "time step", "dt 1e-4 (seed)")) or by.get((scene, "time step", "dt 1e-4 (ref)"))
+        line = (f"* **{scene}, shipped defaults** ({d['wall']:.0f} s of stepping): {d['speedup']:.1f} x faster than "
+                f"the reference, broken bonds {d['broken_percent']:.2f} % ({100 * d['broken_error']:.0f} % from "
+                f"the reference), fracture-phase KE curve within {100 * d['ke_error_fracture']:.0f} % (L1), peak "
+                f"shifted {d['peak_shift']:+.1f} s, broken-bond overlap {d['crevasse_overlap']:.2f}")
+        if seed is not None and seed["label"].startswith("dt 1e-4 (seed)"):
+            line += (f"; {seed['wall'] / d['wall']:.0f} x faster than the seed's fixed 1e-4 s (its cost extrapolated "
+                     f"from {seed['label'].split(': ')[1].split(' run')[0]} run here)")
+        noise = [by[(scene, g, l)]["broken_percent"] for g, l in NOISE_ROWS if (scene, g, l) in by]
+        if len(noise) >= 3:
+            m, sd = float(np.mean(noise)), float(np.std(noise, ddof=1))
+            line += (f". Noise floor: settings that should not matter (k = 1-10, drag interval 1-50, same dt) "
+                     f"give {m:.2f} +- {sd:.2f} % broken ({100 * sd / m:.0f} % s.d.)")
+        out.append(line + ".")
+    return out + [""]
 
 
 def step_section(img_dir: Path) -> list:
@@ -383,16 +465,17 @@ def step_section(img_dir: Path) -> list:
     (img_dir / "step.csv").write_text(path.read_text())
     out += ["Same block, same process, medians of 3 interleaved measurements "
             "(`benchmarks/bench_step.py`). `bare` is YADE's own cohesive step (no drag engines, no Python).", "",
-            "| particles | bonds | threads | bare (us/particle-step) | default | viscous every step | viscous every 5 | newton | contact | setup (s) |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+            "| particles | bonds | threads | bare (us/particle-step) | viscous every step | viscous every 5 (default) | newton | contact | setup (s) |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(f"| {r['n_particles']} | {r['n_bonds']} | {r['threads']} | {float(r['bare_us_per_particle_step']):.2f} | "
-                   f"x{float(r['default_ratio']):.2f} | x{float(r['viscous_ratio']):.2f} | x{float(r['viscous5_ratio']):.2f} | "
+                   f"x{float(r['viscous_ratio']):.2f} | x{float(r['viscous5_ratio']):.2f} | "
                    f"x{float(r['newton_ratio']):.2f} | x{float(r['contact_ratio']):.2f} | {float(r['setup_s']):.1f} |")
     out.append("")
     br = json.loads(rows[-1]["breakdown"])
-    out += [f"Where the time goes (default physics, {rows[-1]['n_particles']} particles, {rows[-1]['threads']} "
-            "thread(s)): " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in sorted(br.items(), key=lambda kv: -kv[1])),
+    out += [f"Where the time goes (the bench's `default` mode, {rows[-1]['n_particles']} particles, "
+            f"{rows[-1]['threads']} thread(s); damping.interval = "
+            f"{rows[-1].get('default_damping_interval', '1 (the default when it ran)')}): " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in sorted(br.items(), key=lambda kv: -kv[1])),
             ""]
     mem = [r for r in rows if r.get("marginal_memory_bytes_per_particle")]
     if mem:

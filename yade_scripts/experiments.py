@@ -27,6 +27,10 @@ from glacier_setup.config import load_config
 from glacier_setup.lattice import LAYER_SPACING, fill_columns, periodic_block
 from glacier_setup.packing import packing_from_positions
 
+#: The experiments check static, elastic and slow-loading answers, which do not depend on the step
+#: (the dt-halving check): they run at 0.5 x the critical step whatever run.dt_safety defaults to.
+STEP = ["run.dt=\"auto\"", "run.dt_safety=0.5"]
+
 #: Overrides that switch off everything but the lattice (no gravity, water, drag, bed, breakage).
 BARE = ["gravity.g=0", "water.enabled=false", "drag.air=0", "drag.water=0", "bed.kind=none",
         "fracture.enabled=false", "fracture.after_time=0", "damping.mode=newton", "damping.newton=0.0",
@@ -34,7 +38,7 @@ BARE = ["gravity.g=0", "water.enabled=false", "drag.air=0", "drag.water=0", "bed
 
 
 def config(*extra):
-    return load_config(None, BARE + list(extra))
+    return load_config(None, STEP + BARE + list(extra))
 
 
 def _sim(cfg, packing, **kw):
@@ -255,7 +259,7 @@ def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float
         raise RuntimeError(f"floating block has {n_layers} layers, expected {layers}")
     for phase in ("heave", "settle"):
         drag = 0.0 if phase == "heave" else settle_drag
-        cfg = load_config(None, [f"particles.diameter={d}", "bed.kind=none", "fracture.enabled=false",
+        cfg = load_config(None, STEP + [f"particles.diameter={d}", "bed.kind=none", "fracture.enabled=false",
                                  "fracture.after_time=0", "drag.air=0", f"drag.water={drag}",
                                  "damping.mode=contact", "water.sea_level=0", "run.duration=1",
                                  "run.output_interval=1"])
@@ -354,7 +358,7 @@ def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_ti
     force, the number of broken bonds and the first-break time. Viscous pair
     damping (ratio 0.5) keeps the loading quasi-static.
     """
-    cfg = load_config(None, [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "gravity.g=0",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "gravity.g=0",
                              "water.enabled=false", "drag.air=0", "bed.kind=none", "fracture.enabled=true",
                              f"fracture.after_time={after_time}", "damping.mode=viscous", "damping.pair_ratio=0.5",
                              "fracture.check_interval=1", "run.duration=100", "run.output_interval=1"])
@@ -460,7 +464,7 @@ def energy(d: float = 1.0, span: int = 24, width: int = 4, depth: int = 4, mode:
     elastic energy of the bonds and the dissipated energy.
     """
     damping = {"none": "contact", "viscous": "viscous", "newton": "newton"}[mode]
-    cfg = load_config(None, [f"particles.diameter={d}", "water.enabled=false", "drag.air=0", "bed.kind=none",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "water.enabled=false", "drag.air=0", "bed.kind=none",
                              "fracture.enabled=false", "fracture.after_time=0", f"damping.mode={damping}",
                              f"damping.pair_ratio={ratio}", f"damping.newton={newton}", "run.duration=1",
                              "run.output_interval=1"])
@@ -536,7 +540,7 @@ def collision(d: float = 1.0, restitution: float = 0.5, impact_speed: float = 0.
 
 def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
     """A free particle deep in water (no gravity) slows by drag: v(t) against exp(-C t/m)."""
-    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "bed.kind=none", "water.enabled=true",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "bed.kind=none", "water.enabled=true",
                              "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
                              "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
@@ -557,7 +561,7 @@ def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
 
 def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) -> dict:
     """A particle released at rest deep in water (no drag) rises with g (rho_w/rho_i - 1)."""
-    cfg = load_config(None, [f"particles.diameter={d}", "bed.kind=none", "water.enabled=true", "drag.water=0",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "bed.kind=none", "water.enabled=true", "drag.water=0",
                              "drag.air=0", "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
                              "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
@@ -578,7 +582,7 @@ def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, 
     Each particle gets the same small velocity with gravity off; C = -F/v from
     the force YADE's LinearDragEngines applied in one step.
     """
-    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "bed.kind=flat", f"bed.z={bed_z}",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "bed.kind=flat", f"bed.z={bed_z}",
                              f"bed.friction={friction}", "water.enabled=true", "water.sea_level=0",
                              "fracture.enabled=false", "fracture.after_time=0", "damping.mode=contact",
                              "run.duration=1", "run.output_interval=1"])
@@ -664,7 +668,7 @@ def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, no
     failure stress sigma_f. LEFM: sigma_f Y sqrt(pi a) = K_c, which for HiDEM
     grows as sqrt(d) at fixed eps_c.
     """
-    cfg = load_config(None, [f"particles.diameter={d}", "gravity.g=0", "water.enabled=false", "drag.air=0",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "water.enabled=false", "drag.air=0",
                              "bed.kind=none", "fracture.enabled=true", "fracture.after_time=0",
                              "damping.mode=viscous", "damping.pair_ratio=0.5", "fracture.check_interval=1",
                              "run.duration=100", "run.output_interval=1"])
@@ -728,7 +732,7 @@ def long_stability(steps: int = 100000, d: float = 2.0, dt_safety: float = 0.9) 
     Returns the largest speed and kinetic energy seen and whether the health
     checks (NaN, runaway speed, leaving the domain) stayed quiet.
     """
-    cfg = load_config(None, [f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
+    cfg = load_config(None, STEP + [f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
                              "water.sea_level=5", "bed.kind=flat", "bed.z=0", "fracture.after_time=0",
                              "run.duration=1000", "particles.min_layers=3", f"run.dt_safety={dt_safety}"])
     from glacier_setup.packing import build_packing

@@ -108,9 +108,13 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
         st = beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, cfg.particles.lattice)
         from glacier_setup.physics import particle_mass
 
-        dt_auto = cfg.run.dt_safety * critical_time_step(st, particle_mass(cfg.ice.density, d), d, "hcp")
-        for label, dt in (("auto", dt_auto), ("seed 1e-4 s", 1e-4)):
-            steps = cfg.run.duration / dt
+        dt_c = critical_time_step(st, particle_mass(cfg.ice.density, d), d, "hcp")
+        T, t_f = cfg.run.duration, cfg.fracture.after_time
+        if cfg.settle.mode == "fast":  # settling at settle.dt_safety, fracture at run.dt_safety
+            auto_steps = t_f / (cfg.settle.dt_safety * dt_c) + (T - t_f) / (cfg.run.dt_safety * dt_c)
+        else:
+            auto_steps = T / (cfg.run.dt_safety * dt_c)
+        for label, dt, steps in (("auto", cfg.run.dt_safety * dt_c, auto_steps), ("seed 1e-4 s", 1e-4, T / 1e-4)):
             core_h = n * steps * us_per_particle_step * 1e-6 / 3600.0
             out.append(dict(d=d, particles=n, dt_label=label, dt=dt, steps=steps, core_hours=core_h,
                             memory_GB=None if mem is None else n * mem / 2 ** 30))
@@ -216,7 +220,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               + (f"{measured_memory_per_particle() / 1e3:.1f} kB per particle (the marginal memory measured by "
                  "benchmarks/bench_step.py: YADE's bodies, bonds and contacts plus the Python arrays)."
                  if measured_memory_per_particle() else "memory not estimated (run benchmarks/bench_step.py)."), "",
-              "| d (m) | particles | dt | steps for 15 s | core-hours | memory (GB) |", "|---|---|---|---|---|---|"]
+              "| d (m) | particles | dt (fracture phase) | steps for 15 s | core-hours | memory (GB) |", "|---|---|---|---|---|---|"]
         for e in seed_size_estimates(c):
             L.append(f"| {e['d']:g} | {e['particles'] / 1e6:.1f} M | {e['dt_label']} ({e['dt']:.2g} s) | "
                      f"{e['steps']:.3g} | {e['core_hours']:.3g} | {_fmt(e['memory_GB'], 0)} |")
