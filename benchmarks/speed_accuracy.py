@@ -283,6 +283,7 @@ def errors(run: dict, ref: dict) -> dict:
 
 def chart(path: Path, title: str, rows: list, ref_wall: float, err_keys) -> None:
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -295,11 +296,13 @@ def chart(path: Path, title: str, rows: list, ref_wall: float, err_keys) -> None
                 continue
             y = 100 * r[key] if key != "crevasse_overlap" else r[key]
             ax.plot(r["wall"], y, "o", ms=7)
-            ax.annotate(r["label"], (r["wall"], y), textcoords="offset points", xytext=(5, 4), fontsize=8)
+            ax.annotate(r.get("chart_label", r["label"]), (r["wall"], y), textcoords="offset points", xytext=(5, 4),
+                        fontsize=8)
         if np.isfinite(ref_wall):
             ax.axvline(ref_wall, color="0.5", ls=":", lw=1)
             ax.text(ref_wall, 0.98, " reference", transform=ax.get_xaxis_transform(), fontsize=7, va="top")
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("wall time of time stepping (s)")
         ax.set_ylabel(name)
         ax.grid(True, which="both", alpha=0.3)
@@ -351,13 +354,17 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
                 r = load_run(runs / rid)
                 if r is None:
                     continue
-                if r["status"] != "completed" and rid in NOT_RUN_HERE and r["t_sim"] > 0:
+                partial = r["status"] != "completed" and rid in NOT_RUN_HERE and r["t_sim"] > 0
+                if partial:
                     # not finished here: cost extrapolated from the simulated time reached, errors up to there
                     label = f"{label}: {r['t_sim']:.1f} of {r['duration']:g} s run, cost extrapolated"
                     r = dict(r, wall=r["wall"] * r["duration"] / r["t_sim"])
                 row = dict(scene=scene, group=group, label=label, wall=r["wall"], status=r["status"],
                            speedup=ref["wall"] / r["wall"] if r["wall"] else np.nan, dt=r["dt"],
                            n_particles=r["n_particles"], **errors(r, ref))
+                if partial:  # the end state does not exist yet
+                    row.update(broken_percent=np.nan, broken_error=np.nan, crevasse_overlap=np.nan,
+                               chart_label=label.split(":")[0] + " (extrapolated)")
                 rows.append(row)
             if not rows:
                 continue
@@ -377,7 +384,7 @@ def report(out_md: Path, runs: Path, scenes: list) -> None:
             for r in rows:
                 lines.append(f"| {r['label']} | {r['dt']:.3g} | {r['wall']:.0f} | {r['speedup']:.1f}x | "
                              f"{fmt(r['ke_error'], True)} | {fmt(r['ke_error_fracture'], True)} | "
-                             f"{fmt(r['peak_shift'], nd=1)} | {r['broken_percent']:.2f} | {fmt(r['broken_error'], True)} | "
+                             f"{fmt(r['peak_shift'], nd=1)} | {fmt(r['broken_percent'], nd=2)} | {fmt(r['broken_error'], True)} | "
                              f"{fmt(r['crevasse_overlap'], nd=2)} |" + (f" {fmt(r.get('tip_error'), True, 2)} |"
                                                                    if scene == "block" else ""))
             lines.append("")

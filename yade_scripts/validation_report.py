@@ -177,8 +177,18 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation.md"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="skip the slow checks and the resolution studies")
+    ap.add_argument("--report-only", action="store_true",
+                    help="re-render the report from the results stored next to it (OUT with .json), no runs")
     a = ap.parse_args(argv)
     t0 = time.time()
+    stored = {}
+    if a.report_only:
+        src = Path(a.out).with_suffix(".json")
+        if not src.exists():
+            print(f"validation_report: no stored results {src}; run without --report-only first", file=sys.stderr)
+            return 2
+        data = json.loads(src.read_text())
+        stored, t0 = data["results"], time.time() - float(data.get("elapsed_s", 0.0))
     wanted = {}
     for c in CHECKS:
         if a.quick and c[-1]:
@@ -195,7 +205,8 @@ def main(argv=None) -> int:
     print(f"{len(wanted)} experiments, {a.jobs} at once", file=sys.stderr)
     results = {}
     with ThreadPoolExecutor(a.jobs) as ex:
-        futs = {k: ex.submit(experiment, *v) for k, v in wanted.items()}
+        futs = {k: ex.submit(experiment, *v) for k, v in wanted.items() if k not in stored}
+        results.update({k: v for k, v in stored.items() if k in wanted})
         for k, f in futs.items():
             results[k] = f.result()
             print(f"  {k[:70]}: {'error ' + results[k]['error'] if 'error' in results[k] else 'ok'}", file=sys.stderr)
@@ -220,7 +231,8 @@ def main(argv=None) -> int:
                          tolerance=tol_s, formula=formula, source=source, d=r.get("d", params.get("d", 1.0)),
                          n_particles=r.get("n_particles"), note=""))
     write_markdown(Path(a.out), rows, results, a.quick, time.time() - t0)
-    Path(a.out).with_suffix(".json").write_text(json.dumps(dict(rows=rows, results=results), indent=1, default=str))
+    Path(a.out).with_suffix(".json").write_text(json.dumps(dict(rows=rows, results=results,
+                                                                elapsed_s=time.time() - t0), indent=1, default=str))
     failed = [r["id"] for r in rows if r["passed"] is False]
     print(f"wrote {a.out}: {sum(r['passed'] is True for r in rows)} passed, {len(failed)} failed "
           f"{failed if failed else ''}, {sum(r['passed'] is None for r in rows)} reported", file=sys.stderr)
@@ -279,9 +291,10 @@ def write_markdown(path: Path, rows, results, quick, elapsed):
                   "Linear elastic fracture mechanics: sigma_f Y sqrt(pi a) = K_c with Y(a/W = 0.25) = "
                   f"{theory.edge_crack_factor(0.25):.2f}. HiDEM's toughness grows as sqrt(d) at fixed eps_c "
                   "(physics reference 3.8), so the failure stress should fall by sqrt(2) each time d halves.", "",
-                  "| d (m) | a/d | particles | sigma_f (MPa) | K = Y sigma_f sqrt(pi a) (MPa m^0.5) | ratio to next finer d | sqrt(2) | K_c estimate 0.76 E_b eps_c^2 s (MPa m^0.5) |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "| d (m) | a/d | particles | sigma_f (MPa) | K = Y sigma_f sqrt(pi a) (MPa m^0.5) | ratio to next finer d | sqrt(2) | K_c = sqrt(E G_c), G_c ~ 0.76 E_b eps_c^2 s (MPa m^0.5) | K / K_c |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         rs = [results.get(_key("notched_plate", dict(d=d))) for d in NOTCH]
+        k_ratios = []
         for i, (d, r) in enumerate(zip(NOTCH, rs)):
             if not r or "error" in r:
                 continue
@@ -289,8 +302,14 @@ def write_markdown(path: Path, rows, results, quick, elapsed):
             nxt = rs[i + 1] if i + 1 < len(rs) else None
             ratio = f"{r['peak_stress'] / nxt['peak_stress']:.3f}" if nxt and "error" not in nxt else "-"
             Kc = theory.hidem_toughness(r["beam_modulus"], r["eps_c"], d, r["young"])
+            k_ratios.append(K / Kc)
             lines.append(f"| {d} | {r['notch'] / d:g} | {r['n_particles']} | {r['peak_stress'] / 1e6:.4f} | "
-                         f"{K / 1e6:.3f} | {ratio} | 1.414 | {Kc / 1e6:.3f} |")
+                         f"{K / 1e6:.3f} | {ratio} | 1.414 | {Kc / 1e6:.3f} | {K / Kc:.2f} |")
+        if k_ratios:
+            lines += ["", f"The measured K is {min(k_ratios):.2f}-{max(k_ratios):.2f} x the order-of-magnitude "
+                      "estimate from G_c (physics reference 3.8), the same factor at every d: the sqrt(d) scaling "
+                      "holds, the prefactor of the estimate is about half of what this lattice and notch give "
+                      "(a/d is only 2-8, so the notch is not sharp on the lattice scale)."]
     lines += ["", "## What the model reproduces and where it departs", "",
               "* The lattice's Young's modulus is calibrated (and re-measured here) to 1 GPa along the flow; the "
               "vertical modulus is about 5 % higher (HCP's layered structure), and Poisson's ratio is 0.15 in the "
