@@ -94,7 +94,10 @@ def test_manifest_contract(small_run):
         assert key in m, key
     assert m["completed"] is True and m["status"] == "completed"
     assert m["versions"]["yade"].startswith("2023")
-    assert m["n_steps"] == round(0.4 / m["dt"])
+    # settle.mode = "fast" (default): settle_dt until after_time = 0.2 s, then dt until 0.4 s
+    assert m["settle_dt"] > m["dt"]
+    assert m["fracture_start_step"] == pytest.approx(0.2 / m["settle_dt"], abs=1)
+    assert m["n_steps"] - m["fracture_start_step"] == pytest.approx(0.2 / m["dt"], abs=1)
 
 
 def test_hdf5_contract(small_run):

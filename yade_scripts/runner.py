@@ -349,6 +349,8 @@ class Run:
         T = cfg.run.duration
         si = cfg.series_interval
         sim.set_settling(not sim.fracture_on)
+        if not sim.fracture_on:  # the step of the settling phase (settle.mode = "fast": its own)
+            self.manifest["settle_dt"] = sim.dt
         with _Signals() as sig:
             try:
                 while sim.time < T - 0.5 * sim.dt:
@@ -356,6 +358,7 @@ class Run:
                         self.check_settled()
                         sim.set_settling(False)
                         sim.enable_fracture()
+                        self.manifest["fracture_start_step"] = sim.iter
                     t_step = time.perf_counter()
                     sim.advance()
                     it = sim.iter

@@ -92,6 +92,20 @@ def measured_memory_per_particle() -> float | None:
     return float(big["marginal_memory_bytes_per_particle"])
 
 
+def measured_step_cost() -> float | None:
+    """us per particle-step of the default physics (1 thread) at bench_step.py's largest block, or None."""
+    path = ROOT / "benchmarks" / "results" / "step.csv"
+    if not path.exists():
+        return None
+    import csv
+
+    rows = [r for r in csv.DictReader(path.open()) if r["threads"] == "1"]
+    if not rows:
+        return None
+    big = max(rows, key=lambda r: int(r["n_particles"]))
+    return float(big["viscous5_us_per_particle_step"])  # the shipped default: viscous damping every 5 steps
+
+
 def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
     """Particles and cost of the seed's sizes on configs/study/bowdoin_full.toml, from the measured scaling."""
     from glacier_setup.config import load_config
@@ -127,6 +141,88 @@ def _fmt(v, nd=2):
     return f"{v:.{nd}f}" if isinstance(v, float) else str(v)
 
 
+#: Spread (1 s.d., relative) of the demo's broken-bond percentage between runs whose settings should not
+#: change the answer (docs/performance.md, "noise floor"); differences below ~2 s.d. are not significant.
+NOISE = 0.11
+
+
+def _summaries(data: dict, name: str) -> list[tuple[dict, dict]]:
+    exp = data.get(name, {})
+    return [(r, exp["summaries"][r["run_id"]]) for r in exp.get("rows", [])]
+
+
+def comparison_section(data: dict) -> list:
+    """What matches the seed and what does not, written from the measured numbers."""
+    L = ["## Comparison with the seed", "",
+         f"Noise floor: runs of the demo that differ only in settings that should not matter (breakage-check "
+         f"interval, drag re-binning) scatter by about {100 * NOISE:.0f} % (1 s.d.) in their broken-bond "
+         "percentage (docs/performance.md): calving is a threshold process, and a slightly different history "
+         "breaks a different set of bonds. Differences smaller than about twice that are not significant.", ""]
+    ps = sorted(((float(r["particles.diameter"]), s) for r, s in _summaries(data, "particle_size")),
+                key=lambda t: -t[0])
+    if len(ps) >= 2:
+        first, last = ps[0], ps[-1]
+        change = last[1]["broken_percent"] / first[1]["broken_percent"] if first[1]["broken_percent"] else math.nan
+        seed = SEED_BROKEN[1.75] / SEED_BROKEN[4.0]
+        seed_at = (last[0] / first[0]) ** (math.log(seed) / math.log(1.75 / 4.0))
+        verdict = ("rises, as in the seed" if change > 1 + 2 * NOISE else
+                   "falls, unlike the seed" if change < 1 - 2 * NOISE else "does not change beyond the noise")
+        L.append(f"* **Particle size.** From d = {first[0]:g} m to {last[0]:g} m the broken-bond percentage goes "
+                 f"from {first[1]['broken_percent']:.2f} % to {last[1]['broken_percent']:.2f} % (x{change:.2f}): "
+                 f"it {verdict}. The seed's trend (0.7 % at 4 m to 2.3 % at 1.75 m) would give x{seed_at:.2f} over "
+                 f"this range. The sizes here are 2.5-8 times the seed's, so only a few particle layers span the "
+                 "notch and the overhang, and the toughness of the lattice grows as sqrt(d) (docs/validation.md): "
+                 "coarse lattices are tougher, so fewer bonds break.")
+    sm = _summaries(data, "smoothing")
+    if len(sm) == 2:
+        ctl = [s for r, s in sm if str(r["smoothing.surface_kernel"]) in ("0", "0.0")]
+        smo = [s for r, s in sm if str(r["smoothing.surface_kernel"]) not in ("0", "0.0")]
+        if ctl and smo:
+            c, m = ctl[0], smo[0]
+            ratio = m["broken_percent"] / c["broken_percent"] if c["broken_percent"] else math.nan
+            L.append(f"* **Smoothed surface.** Control (grooved) {c['broken_percent']:.2f} % broken, "
+                     f"{c['crevasse_bonds']} crevasse bonds; median-filtered {m['broken_percent']:.2f} %, "
+                     f"{m['crevasse_bonds']} crevasse bonds (x{ratio:.2f}). The seed (Fig. S4) finds fewer, "
+                     "straighter fractures on the smoothed surface because its fractures follow the DSM's grooves; "
+                     + ("the same direction here." if ratio < 1 - 2 * NOISE else
+                        "here the difference is within the noise: 5 m grooves are half a particle deep at d = 10 m, "
+                        "so the lattice barely resolves them."))
+    uc = {r["run_id"]: s for r, s in _summaries(data, "undercuts")}
+    if uc:
+        base = uc.get("front_depth=0_front_height=0_plume_y=none")
+        parts = []
+        for rid, name in (("front_depth=40_front_height=60_plume_y=none", "front-wide undercut"),
+                          ("front_depth=0_front_height=0_plume_y=30-90", "two plume undercuts"),
+                          ("front_depth=40_front_height=60_plume_y=30-90", "both")):
+            if rid in uc:
+                s = uc[rid]
+                far = s.get("furthest_upstream_crevasse_from_front")
+                parts.append(f"{name}: {s['broken_percent']:.2f} % broken, furthest open crevasse "
+                             f"{_fmt(far, 0)} m from the front")
+        if base is not None:
+            far0 = base.get("furthest_upstream_crevasse_from_front")
+            fars = [s.get("furthest_upstream_crevasse_from_front") for k, s in uc.items() if s is not base]
+            fars = [f for f in fars if f is not None and math.isfinite(f)]
+            beyond = any(f > 100.0 for f in fars)
+            L.append(f"* **Undercuts.** No undercut: {base['broken_percent']:.2f} % broken, furthest open "
+                     f"crevasse {_fmt(far0, 0)} m from the front; " + "; ".join(parts) + ". The paper finds that "
+                     "undercutting starts wider fractures more than 100 m upstream of the front: "
+                     + ("reproduced here (a crevasse opens more than 100 m upstream with undercutting)." if beyond
+                        else "not reproduced here: the open crevasses stay within 100 m of the front. A 10 m "
+                             "lattice is tough (docs/validation.md) and the strip is narrow; the seed used 2.5-4 m "
+                             "particles on the whole front."))
+    L += ["* **Why the numbers differ.** Particles 2.5-8 times coarser than the seed's (the seed needed a "
+          "supercomputer for 1.75-4 m), narrow strips with symmetry sides instead of the 3 km terminus, and a "
+          "synthetic geometry (no real DSM, bed or friction field). The elastic lattice starts unstressed, with no "
+          "memory of the glacier's flow, so the stresses at 15 s are the elastic response to gravity, buoyancy "
+          "and the geometry. Settling here uses the fast mode (docs/performance.md), so the kinetic energy at the "
+          "fracture time is far lower than in HiDEM's physical settling; the fracture phase is physical.",
+          "* **Velocity maps** (Fig. S3) show the elastic settling and the motion of broken pieces over the last "
+          "second, in m/day; they are not comparable to Bowdoin's observed flow, which the seed matched with "
+          "2.5-4 m particles and the real friction field.", ""]
+    return L
+
+
 def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
     rel = doc_dir.name
     L = ["# The Bowdoin study, run here", "",
@@ -154,7 +250,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
             costs.append(c)
             pts.append((float(r["particles.diameter"]), s["broken_percent"]))
             L.append(f"| {float(r['particles.diameter']):g} | {s['n_particles']} | {s['n_bonds']} | {s['dt']:.3g} | "
-                     f"{s['broken_percent']:.3f} | {_fmt(s['kinetic_energy_drop_by_fracture'], 0)}x | "
+                     f"{s['broken_percent']:.3f} | {s['kinetic_energy_drop_by_fracture']:.3g} x | "
                      f"{s['crevasse_bonds']} | {_fmt(s['furthest_upstream_crevasse_from_front'], 0)} | "
                      f"{s['wall_time_s']:.0f} | {c:.2f} |")
         L += ["", f"![energy]({rel}/particle_size_energy_compare.png)", "",
@@ -164,14 +260,20 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
         seed_exp = math.log(SEED_BROKEN[1.75] / SEED_BROKEN[4.0]) / math.log(1.75 / 4.0)
         if len(good) >= 2:
             ds, bs = np.log([g[0] for g in good]), np.log([g[1] for g in good])
-            exp = float(np.polyfit(ds, bs, 1)[0])
+            if len(good) >= 4:
+                coef, cov = np.polyfit(ds, bs, 1, cov=True)
+                exp, se = float(coef[0]), float(math.sqrt(cov[0, 0]))
+            else:
+                exp, se = float(np.polyfit(ds, bs, 1)[0]), math.nan
+            significant = math.isfinite(se) and abs(exp) > 2 * se
             trend = "rises" if exp < 0 else "falls"
-            L += [f"**Trend.** The broken-bond density {trend} as the particles get smaller: a power-law fit over "
-                  f"the sizes with broken bonds gives broken % ~ d^{exp:.2f}; the seed's two end points (0.7 % at "
-                  f"4 m, 2.3 % at 1.75 m) give d^{seed_exp:.2f}. "
-                  + ("The sign agrees with the seed: finer lattices break more readily, as expected from HiDEM's "
-                     "fracture toughness growing as sqrt(d) at fixed eps_c (docs/validation.md, notched plate)."
-                     if exp < 0 else "This disagrees with the seed; see the discussion below."), ""]
+            L += [f"**Trend.** A power-law fit over the sizes gives broken % ~ d^({exp:.2f} +- {_fmt(se)}) "
+                  f"(1 s.e.); the seed's two end points (0.7 % at 4 m, 2.3 % at 1.75 m) give d^{seed_exp:.2f}. "
+                  + (f"The broken-bond density {trend} as the particles get smaller"
+                     + (", as in the seed." if exp < 0 else ", unlike the seed.")
+                     if significant else
+                     "The fitted exponent is not significantly different from zero at these coarse sizes: the "
+                     "seed's trend is neither confirmed nor ruled out here (see the comparison below)."), ""]
         else:
             L += [f"**Trend.** Too few runs broke bonds to fit a trend (seed: d^{seed_exp:.2f}).", ""]
     # ---------------------------------------------------------------- smoothing
@@ -211,12 +313,15 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               f"![energy]({rel}/undercuts_energy_compare.png)", ""]
     # ---------------------------------------------------------------- seed sizes on a large machine
     if costs:
-        c = float(np.median(costs))
+        bench = measured_step_cost()
+        c, where = ((bench, "measured by benchmarks/bench_step.py at its largest block, one thread, default "
+                     "physics, idle machine") if bench else
+                    (float(np.median(costs)), "the median of the runs above, one thread, default physics"))
         L += ["## The seed's particle sizes on a full front (for a large machine)", "",
               "`configs/study/bowdoin_full.toml` is a 1 km x 1 km section of the front with two plumes, grooves and "
               "the waterline notch; `configs/sweeps/seed_particle_size.toml` runs it at the seed's sizes. Cost "
-              f"estimated from the cost measured above ({c:.2f} us per particle-step on one core, single-thread, "
-              "full physics) times particles times steps, assuming linear scaling (docs/performance.md); memory at "
+              f"estimated as {c:.2f} us per particle-step ({where}) times particles times steps, assuming linear "
+              "scaling (docs/performance.md), on one core; memory at "
               + (f"{measured_memory_per_particle() / 1e3:.1f} kB per particle (the marginal memory measured by "
                  "benchmarks/bench_step.py: YADE's bodies, bonds and contacts plus the Python arrays)."
                  if measured_memory_per_particle() else "memory not estimated (run benchmarks/bench_step.py)."), "",
@@ -227,21 +332,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
         L += ["", "HiDEM's Fortran/MPI code ran its 111,719-particle test case at about 1.4 us per particle-step per "
               "core on this machine (shared/docs/yade_notes.md); YADE's cohesive step is of the same order "
               "(docs/performance.md), and its OpenMP parallelism stays within one node.", ""]
-    L += ["## Comparison with the seed", "",
-          "* **What matches.** Particles settle under gravity and buoyancy with the kinetic energy falling by more "
-          "than an order of magnitude before fracture is switched on (Fig. S1); fracture concentrates near the "
-          "front, where crevasses open above sea level and the overhang of the melt notch breaks off; finer "
-          "particles break a larger share of their bonds (Fig. S2's trend).",
-          "* **What does not, and why.** The broken-bond percentages are not the seed's numbers: the particles "
-          "here are 2.5-8 times coarser than the seed's (the seed needed a supercomputer for 1.75-4 m), the "
-          "domains are narrow strips with symmetry sides instead of the whole 3 km terminus, and the geometry is "
-          "synthetic (no real DSM, no real bed, no observed crevasse field; the seed notes that fractures follow "
-          "surface grooves of the DSM). An elastic lattice that starts unstressed also has no memory of the "
-          "glacier's flow, so the stresses at 15 s are the elastic response to gravity, buoyancy and the "
-          "geometry; without a notch or undercut the coarse strips here stay below the 0.3 MPa strength.",
-          "* **Velocity maps** (Fig. S3) here show the elastic settling and the motion of broken pieces over the "
-          "last second, in m/day; they are not comparable to Bowdoin's observed flow field, which the seed "
-          "matched with 2.5-4 m particles and the real friction field.", ""]
+    L += comparison_section(data)
     doc.write_text("\n".join(L) + "\n")
 
 
