@@ -75,7 +75,8 @@ def summarize(rd: RunData, threshold: float = 0.01, window: float = 1.0) -> dict
         speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
         out.update(surface_speed_median_m_per_day=float(np.median(speed)),
                    surface_speed_max_m_per_day=float(np.max(speed)), velocity_window=v["window"])
-    return out
+    # strict JSON: a quantity that does not exist (no open crevasse, no front) is null, never NaN
+    return {k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in out.items()}
 
 
 def surface_velocity(rd: RunData, window: float = 1.0):

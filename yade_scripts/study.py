@@ -135,11 +135,22 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
     return out
 
 
+def _fmt_g(v):
+    return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
+
+
 def _fmt(v, nd=2):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "-"
     return f"{v:.{nd}f}" if isinstance(v, float) else str(v)
 
+
+#: Readable names of the undercut scenarios (configs/sweeps/undercuts.toml), by run id.
+UNDERCUT_NAMES = {"front_depth=0_front_height=0_plume_y=none": "no undercut",
+                  "front_depth=40_front_height=60_plume_y=none": "front-wide undercut (40 m x 60 m)",
+                  "front_depth=0_front_height=0_plume_y=30-90": "two plume undercuts",
+                  "front_depth=40_front_height=60_plume_y=30-90": "front-wide + plumes",
+                  "front_depth=80_front_height=120_plume_y=none": "strong front-wide undercut (80 m x 120 m)"}
 
 #: Spread (1 s.d., relative) of the demo's broken-bond percentage between runs whose settings should not
 #: change the answer (docs/performance.md, "noise floor"); differences below ~2 s.d. are not significant.
@@ -170,9 +181,13 @@ def comparison_section(data: dict) -> list:
         L.append(f"* **Particle size.** From d = {first[0]:g} m to {last[0]:g} m the broken-bond percentage goes "
                  f"from {first[1]['broken_percent']:.2f} % to {last[1]['broken_percent']:.2f} % (x{change:.2f}): "
                  f"it {verdict}. The seed's trend (0.7 % at 4 m to 2.3 % at 1.75 m) would give x{seed_at:.2f} over "
-                 f"this range. The sizes here are 2.5-8 times the seed's, so only a few particle layers span the "
-                 "notch and the overhang, and the toughness of the lattice grows as sqrt(d) (docs/validation.md): "
-                 "coarse lattices are tougher, so fewer bonds break.")
+                 f"this range. Two effects compete: the same set of cracks cuts a share of the bonds that scales "
+                 "as d (bonds across a surface ~ (L/d)^2, all bonds ~ (L/d)^3), while the lattice's toughness "
+                 "grows as sqrt(d) (docs/validation.md), so finer lattices open more cracks. Here the damage is "
+                 "one calving event at the notch plus a crevasse behind it, and the sizes are 2.5-8 times the "
+                 "seed's (the 30 m deep notch and the 20 m thick overhang above it are only 2-4 particles "
+                 "across); the seed's rise comes from the distributed crevasse field that only fine lattices "
+                 "resolve.")
     sm = _summaries(data, "smoothing")
     if len(sm) == 2:
         ctl = [s for r, s in sm if str(r["smoothing.surface_kernel"]) in ("0", "0.0")]
@@ -191,10 +206,8 @@ def comparison_section(data: dict) -> list:
     if uc:
         base = uc.get("front_depth=0_front_height=0_plume_y=none")
         parts = []
-        for rid, name in (("front_depth=40_front_height=60_plume_y=none", "front-wide undercut"),
-                          ("front_depth=0_front_height=0_plume_y=30-90", "two plume undercuts"),
-                          ("front_depth=40_front_height=60_plume_y=30-90", "both")):
-            if rid in uc:
+        for rid, name in UNDERCUT_NAMES.items():
+            if rid in uc and rid != "front_depth=0_front_height=0_plume_y=none":
                 s = uc[rid]
                 far = s.get("furthest_upstream_crevasse_from_front")
                 parts.append(f"{name}: {s['broken_percent']:.2f} % broken, furthest open crevasse "
@@ -250,7 +263,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
             costs.append(c)
             pts.append((float(r["particles.diameter"]), s["broken_percent"]))
             L.append(f"| {float(r['particles.diameter']):g} | {s['n_particles']} | {s['n_bonds']} | {s['dt']:.3g} | "
-                     f"{s['broken_percent']:.3f} | {s['kinetic_energy_drop_by_fracture']:.3g} x | "
+                     f"{s['broken_percent']:.3f} | {_fmt_g(s['kinetic_energy_drop_by_fracture'])} x | "
                      f"{s['crevasse_bonds']} | {_fmt(s['furthest_upstream_crevasse_from_front'], 0)} | "
                      f"{s['wall_time_s']:.0f} | {c:.2f} |")
         L += ["", f"![energy]({rel}/particle_size_energy_compare.png)", "",
@@ -298,13 +311,11 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               "A 120 m wide strip (`configs/study/undercut_base.toml`): 250 m of ice grounded 28 m above "
               "flotation (200 m of water, a 50 m cliff), 10 m particles. Scenarios (`configs/sweeps/undercuts.toml`): "
               "no undercut; a moderate front-wide undercut (wedge 40 m deep and 60 m high at the bed); strong local "
-              "undercuts at two plumes (30 m wide, 80 m deep, 120 m high); both together.", "",
+              "undercuts at two plumes (30 m wide, 80 m deep, 120 m high); both together; a strong front-wide "
+              "undercut (80 m deep, 120 m high).", "",
               "| scenario | broken bonds (%) | crevasse bonds | largest strain above sea level | furthest crevasse from the front (m) |",
               "|---|---|---|---|---|"]
-        names = {"front_depth=0_front_height=0_plume_y=none": "no undercut",
-                 "front_depth=40_front_height=60_plume_y=none": "front-wide undercut",
-                 "front_depth=0_front_height=0_plume_y=30-90": "two plume undercuts",
-                 "front_depth=40_front_height=60_plume_y=30-90": "front-wide + plumes"}
+        names = UNDERCUT_NAMES
         for r in uc["rows"]:
             s = uc["summaries"][r["run_id"]]
             L.append(f"| {names.get(r['run_id'], r['run_id'])} | {s['broken_percent']:.3f} | {s['crevasse_bonds']} | "
