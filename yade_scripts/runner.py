@@ -140,20 +140,22 @@ class Progress:
             from tqdm import tqdm
 
             self.bar = tqdm(total=total_time, unit="s(sim)", file=sys.stderr, dynamic_ncols=True,
-                            bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}] {postfix}")
+                            bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}] {postfix}")
 
-    def update(self, t: float, it: int, broken: int, steps_per_s: float, phase: str):
+    def update(self, t: float, it: int, broken: int, steps_per_s: float, phase: str, dt: float):
+        """Show simulated time t (s) of the total; the ETA is the remaining simulated time at the current
+        step dt (s) and step rate (the fracture phase usually runs at a smaller step than settling)."""
         if not self.enabled:
             return
+        eta = (self.total - t) / (dt * steps_per_s) if dt > 0 and steps_per_s > 0 else float("nan")
         if self.bar is not None:
             self.bar.n = min(t, self.total)
-            self.bar.set_postfix_str(f"{steps_per_s:.0f} steps/s, {broken} broken, {phase}", refresh=True)
+            self.bar.set_postfix_str(f"{steps_per_s:.0f} steps/s, ETA {eta:.0f} s, {broken} broken, {phase}",
+                                     refresh=True)
             return
         pct = int(100 * t / self.total) if self.total else 100
         if pct >= self.last_pct + 5 or pct >= 100:
             self.last_pct = pct
-            el = time.perf_counter() - self.t_wall
-            eta = el * (self.total - t) / t if t > 0 else float("nan")
             print(f"[hidem] t = {t:.3f}/{self.total:.3f} s ({pct}%), {steps_per_s:.0f} steps/s, "
                   f"ETA {eta:.0f} s, {broken} bonds broken, {phase}", file=sys.stderr, flush=True)
 
@@ -380,7 +382,7 @@ class Run:
                         self.write_frame()
                         rate = (it - it0) / max(time.perf_counter() - t_loop, 1e-9)
                         prog.update(sim.time, it, int(sim.broken.sum()), rate,
-                                    "fracture" if sim.fracture_on else "settling")
+                                    "fracture" if sim.fracture_on else "settling", sim.dt)
                         self.update_manifest()
                     if sig.received is not None:
                         break

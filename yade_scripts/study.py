@@ -50,7 +50,8 @@ def run_experiments(runs: Path, jobs: int) -> None:
 
 
 def post_all(runs: Path, doc_dir: Path) -> dict:
-    """Post-process every completed run and compare each experiment's runs; copy figures to doc_dir."""
+    """Post-process every completed run and compare each experiment's runs; copy the side-by-side figures
+    to doc_dir (each run's own figures stay in its folder, runs/study/<experiment>/<run>/post/)."""
     from postprocess.post import compare_runs, post_run
 
     out = {}
@@ -63,8 +64,6 @@ def post_all(runs: Path, doc_dir: Path) -> dict:
             if not (d / "post" / "summary.json").exists():
                 post_run(d, vtk=False)
             summaries[r["run_id"]] = json.loads((d / "post" / "summary.json").read_text())
-            for fig in ("crevasse_map.png", "energy.png", "velocity_map.png"):
-                shutil.copy(d / "post" / fig, doc_dir / f"{name}_{r['run_id']}_{fig}")
         if len(dirs) >= 2:
             cmp_dir = compare_runs(dirs, runs / name / "compare", labels=[r["run_id"] for r in rows])
             for fig in ("energy_compare.png", "crevasse_compare.png", "velocity_compare.png"):
@@ -206,24 +205,30 @@ def comparison_section(data: dict) -> list:
     if uc:
         base = uc.get("front_depth=0_front_height=0_plume_y=none")
         parts = []
+        eps_c = 3.0e-4  # the seed's critical strain (Table S1), for the strain ratios below
         for rid, name in UNDERCUT_NAMES.items():
             if rid in uc and rid != "front_depth=0_front_height=0_plume_y=none":
                 s = uc[rid]
                 far = s.get("furthest_upstream_crevasse_from_front")
-                parts.append(f"{name}: {s['broken_percent']:.2f} % broken, furthest open crevasse "
-                             f"{_fmt(far, 0)} m from the front")
+                far = far if far is not None and math.isfinite(far) else None
+                parts.append(f"{name}: {s['broken_percent']:.2f} %, {s['max_strain_above_sea_level'] / eps_c:.2f} "
+                             + ("eps_c" if far is None else f"eps_c, furthest open crevasse {far:.0f} m"))
         if base is not None:
-            far0 = base.get("furthest_upstream_crevasse_from_front")
-            fars = [s.get("furthest_upstream_crevasse_from_front") for k, s in uc.items() if s is not base]
+            fars = [s.get("furthest_upstream_crevasse_from_front") for s in uc.values()]
             fars = [f for f in fars if f is not None and math.isfinite(f)]
-            beyond = any(f > 100.0 for f in fars)
-            L.append(f"* **Undercuts.** No undercut: {base['broken_percent']:.2f} % broken, furthest open "
-                     f"crevasse {_fmt(far0, 0)} m from the front; " + "; ".join(parts) + ". The paper finds that "
-                     "undercutting starts wider fractures more than 100 m upstream of the front: "
-                     + ("reproduced here (a crevasse opens more than 100 m upstream with undercutting)." if beyond
-                        else "not reproduced here: the open crevasses stay within 100 m of the front. A 10 m "
-                             "lattice is tough (docs/validation.md) and the strip is narrow; the seed used 2.5-4 m "
-                             "particles on the whole front."))
+            strains = [s["max_strain_above_sea_level"] for s in uc.values()]
+            gain = max(strains) / base["max_strain_above_sea_level"] if base["max_strain_above_sea_level"] else math.nan
+            L.append(f"* **Undercuts.** Broken bonds and the largest bond strain above sea level (in units of "
+                     f"eps_c) at 15 s: no undercut {base['broken_percent']:.2f} %, "
+                     f"{base['max_strain_above_sea_level'] / eps_c:.2f} eps_c; " + "; ".join(parts) + ". "
+                     f"Undercutting raises the strain above sea level (up to x{gain:.1f}), the paper's mechanism, "
+                     "but the paper's wider fractures starting more than 100 m upstream of the front are "
+                     + ("reproduced here." if any(f > 100.0 for f in fars) else
+                        ("not reproduced here: the open crevasses stay within 100 m of the front. " if fars else
+                         "not reproduced here: no crevasse opens in 5 s. ")
+                        + "A 10 m lattice is tough (docs/validation.md), the strip is grounded 28 m above "
+                          "flotation, and the unstressed lattice carries no flow stresses; the seed used 2.5-4 m "
+                          "particles on the whole front."))
     L += ["* **Why the numbers differ.** Particles 2.5-8 times coarser than the seed's (the seed needed a "
           "supercomputer for 1.75-4 m), narrow strips with symmetry sides instead of the 3 km terminus, and a "
           "synthetic geometry (no real DSM, bed or friction field). The elastic lattice starts unstressed, with no "
@@ -285,8 +290,12 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
                   + (f"The broken-bond density {trend} as the particles get smaller"
                      + (", as in the seed." if exp < 0 else ", unlike the seed.")
                      if significant else
-                     "The fitted exponent is not significantly different from zero at these coarse sizes: the "
-                     "seed's trend is neither confirmed nor ruled out here (see the comparison below)."), ""]
+                     "The fitted exponent is not significantly different from zero at these coarse sizes. ")
+                  + (f"The seed's exponent lies {abs(exp - seed_exp) / se:.1f} standard errors from this fit: its "
+                     "trend is not reproduced at these sizes in this scene (see the comparison below)."
+                     if math.isfinite(se) and abs(exp - seed_exp) > 2 * se else
+                     "The seed's exponent is within two standard errors of this fit." if math.isfinite(se) else ""),
+                  ""]
         else:
             L += [f"**Trend.** Too few runs broke bonds to fit a trend (seed: d^{seed_exp:.2f}).", ""]
     # ---------------------------------------------------------------- smoothing
