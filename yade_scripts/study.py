@@ -342,7 +342,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               "the waterline notch; `configs/sweeps/seed_particle_size.toml` runs it at the seed's sizes. Cost "
               f"estimated as {c:.2f} us per particle-step ({where}) times particles times steps, assuming linear "
               "scaling (docs/performance.md), on one core; memory at "
-              + (f"{measured_memory_per_particle() / 1e3:.1f} kB per particle (the marginal memory measured by "
+              + (f"{measured_memory_per_particle() / 1024:.1f} kB per particle (the marginal memory measured by "
                  "benchmarks/bench_step.py: YADE's bodies, bonds and contacts plus the Python arrays)."
                  if measured_memory_per_particle() else "memory not estimated (run benchmarks/bench_step.py)."), "",
               "| d (m) | particles | dt (fracture phase) | steps for 15 s | core-hours | memory (GB) |", "|---|---|---|---|---|---|"]
