@@ -184,7 +184,7 @@ def comparison_section(data: dict) -> list:
                  "as d (bonds across a surface ~ (L/d)^2, all bonds ~ (L/d)^3), while the lattice's toughness "
                  "grows as sqrt(d) (docs/validation.md), so finer lattices open more cracks. Here the damage is "
                  "one calving event at the notch plus a crevasse behind it, and the sizes are 2.5-8 times the "
-                 "seed's (the 30 m deep notch and the 20 m thick overhang above it are only 2-4 particles "
+                 "seed's (the 30 m deep notch and the 20 m thick overhang above it are only 1.5-4 particles "
                  "across); the seed's rise comes from the distributed crevasse field that only fine lattices "
                  "resolve.")
     sm = _summaries(data, "smoothing")
