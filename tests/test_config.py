@@ -140,9 +140,23 @@ def test_grid_scene_needs_a_file():
     assert "needs grid.file" in errors_of("scene.kind=grid")
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "configs").glob("*.toml")), ids=lambda p: p.name)
+SCENES = sorted(p for p in (ROOT / "configs").rglob("*.toml") if "sweeps" not in p.parts)
+SWEEPS = sorted((ROOT / "configs" / "sweeps").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: str(p.relative_to(ROOT / "configs")))
 def test_every_shipped_config_validates(path):
     load_config(path)
+
+
+@pytest.mark.parametrize("path", SWEEPS, ids=lambda p: p.name)
+def test_every_shipped_sweep_validates(path):
+    """Every point of every shipped sweep file is a valid configuration (checked as `hidem sweep` does)."""
+    from yade_scripts.sweep import expand, load_sweep, validate_points
+
+    sweep = load_sweep(path)
+    points = expand(sweep)
+    assert points and len(validate_points(sweep, points)) == len(points)
 
 
 def test_replace_revalidates():
