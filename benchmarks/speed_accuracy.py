@@ -406,6 +406,15 @@ NOISE_ROWS = [("breakage check interval", f"k={k}") for k in (1, 2, 5, 10)] + [
     ("drag/buoyancy update interval", f"every {n}") for n in (1, 10, 50)]
 
 
+#: benchmarks/bench_step.py's results (per-step cost and memory).
+STEP_CSV = ROOT / "benchmarks" / "results" / "step.csv"
+
+
+def step_rows() -> list[dict]:
+    """Rows of STEP_CSV, or [] if the step benchmark has not been run."""
+    return list(csv.DictReader(open(STEP_CSV))) if STEP_CSV.exists() else []
+
+
 def summary_section(rows: list) -> list:
     """The targets of the speed-accuracy work, as measured (from the chart rows and step.csv)."""
     out = ["## Summary: defaults and targets", "",
@@ -417,9 +426,8 @@ def summary_section(rows: list) -> list:
            "piece), while settling needs no small step; damping every 5 steps and k = 10 are within the noise.",
            ""]
     by = {(r["scene"], r["group"], r["label"].split(":")[0]): r for r in rows}
-    step = ROOT / "benchmarks" / "results" / "step.csv"
-    if step.exists():
-        srows = list(csv.DictReader(open(step)))
+    srows = step_rows()
+    if srows:
         near = [r for r in srows if r["threads"] == "2"]
         if near:
             r10 = min(near, key=lambda r: abs(int(r["n_particles"]) - 10000))
@@ -438,10 +446,9 @@ def summary_section(rows: list) -> list:
                            f"particles): default {' / '.join(f'{x:.2f}' for x in c)} us per particle-step "
                            f"(max/min x{max(c) / min(c):.2f}; target within 30 %); bare YADE "
                            f"{' / '.join(f'{x:.2f}' for x in b)} (x{max(b) / min(b):.2f}).")
-        if srows:
-            out.append(f"* **Memory**: {float(srows[-1]['marginal_memory_bytes_per_particle']) / 1024:.1f} kB per "
-                       f"additional particle (peak RSS {float(srows[-1]['peak_memory_MB']):.0f} MB at "
-                       f"{srows[-1]['n_particles']} particles).")
+        out.append(f"* **Memory**: {float(srows[-1]['marginal_memory_bytes_per_particle']) / 1024:.1f} kB per "
+                   f"additional particle (peak RSS {float(srows[-1]['peak_memory_MB']):.0f} MB at "
+                   f"{srows[-1]['n_particles']} particles).")
     for scene in ("demo", "block"):
         d = by.get((scene, *DEFAULT_ROW))
         if d is None:
@@ -464,12 +471,11 @@ def summary_section(rows: list) -> list:
 
 
 def step_section(img_dir: Path) -> list:
-    path = ROOT / "benchmarks" / "results" / "step.csv"
     out = ["## Cost per step", ""]
-    if not path.exists():
+    rows = step_rows()
+    if not rows:
         return out + ["(run `benchmarks/bench_step.py`)", ""]
-    rows = list(csv.DictReader(open(path)))
-    (img_dir / "step.csv").write_text(path.read_text())
+    (img_dir / "step.csv").write_text(STEP_CSV.read_text())
     out += ["Same block, same process, medians of 3 interleaved measurements "
             "(`benchmarks/bench_step.py`). `bare` is YADE's own cohesive step (no drag engines, no Python).", "",
             "| particles | bonds | threads | bare (us/particle-step) | viscous every step | viscous every 5 (default) | newton | contact | setup (s) |",

@@ -37,8 +37,13 @@ BARE = ["gravity.g=0", "water.enabled=false", "drag.air=0", "drag.water=0", "bed
         "run.duration=1", "run.output_interval=1"]
 
 
+def _load(overrides):
+    """Defaults + the pinned step (STEP) + ``overrides``."""
+    return load_config(None, STEP + list(overrides))
+
+
 def config(*extra):
-    return load_config(None, STEP + BARE + list(extra))
+    return _load(BARE + list(extra))
 
 
 def _sim(cfg, packing, **kw):
@@ -259,10 +264,10 @@ def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float
         raise RuntimeError(f"floating block has {n_layers} layers, expected {layers}")
     for phase in ("heave", "settle"):
         drag = 0.0 if phase == "heave" else settle_drag
-        cfg = load_config(None, STEP + [f"particles.diameter={d}", "bed.kind=none", "fracture.enabled=false",
-                                 "fracture.after_time=0", "drag.air=0", f"drag.water={drag}",
-                                 "damping.mode=contact", "water.sea_level=0", "run.duration=1",
-                                 "run.output_interval=1"])
+        cfg = _load([f"particles.diameter={d}", "bed.kind=none", "fracture.enabled=false",
+                     "fracture.after_time=0", "drag.air=0", f"drag.water={drag}",
+                     "damping.mode=contact", "water.sea_level=0", "run.duration=1",
+                     "run.output_interval=1"])
         pk = packing_from_positions(cfg, pos)
         sim = _sim(cfg, pk)
         if phase == "heave":
@@ -358,10 +363,10 @@ def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_ti
     force, the number of broken bonds and the first-break time. Viscous pair
     damping (ratio 0.5) keeps the loading quasi-static.
     """
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "gravity.g=0",
-                             "water.enabled=false", "drag.air=0", "bed.kind=none", "fracture.enabled=true",
-                             f"fracture.after_time={after_time}", "damping.mode=viscous", "damping.pair_ratio=0.5",
-                             "fracture.check_interval=1", "run.duration=100", "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", f'particles.lattice="{lattice}"', "gravity.g=0",
+                 "water.enabled=false", "drag.air=0", "bed.kind=none", "fracture.enabled=true",
+                 f"fracture.after_time={after_time}", "damping.mode=viscous", "damping.pair_ratio=0.5",
+                 "fracture.check_interval=1", "run.duration=100", "run.output_interval=1"])
     L, W, H = (np.asarray(size, dtype=float) * d)
     pos = box_positions(lattice, d, L, W, H, even_rows=lattice == "hcp")
     pk = packing_from_positions(cfg, pos)
@@ -464,10 +469,10 @@ def energy(d: float = 1.0, span: int = 24, width: int = 4, depth: int = 4, mode:
     elastic energy of the bonds and the dissipated energy.
     """
     damping = {"none": "contact", "viscous": "viscous", "newton": "newton"}[mode]
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "water.enabled=false", "drag.air=0", "bed.kind=none",
-                             "fracture.enabled=false", "fracture.after_time=0", f"damping.mode={damping}",
-                             f"damping.pair_ratio={ratio}", f"damping.newton={newton}", "run.duration=1",
-                             "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", "water.enabled=false", "drag.air=0", "bed.kind=none",
+                 "fracture.enabled=false", "fracture.after_time=0", f"damping.mode={damping}",
+                 f"damping.pair_ratio={ratio}", f"damping.newton={newton}", "run.duration=1",
+                 "run.output_interval=1"])
     h = LAYER_SPACING["hcp"] * d
     pos = box_positions("hcp", d, span * d, width * math.sqrt(3) / 2 * d + d, depth * h + (d - h))
     x = pos[:, 0]
@@ -540,9 +545,9 @@ def collision(d: float = 1.0, restitution: float = 0.5, impact_speed: float = 0.
 
 def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
     """A free particle deep in water (no gravity) slows by drag: v(t) against exp(-C t/m)."""
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "bed.kind=none", "water.enabled=true",
-                             "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
-                             "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", "gravity.g=0", "bed.kind=none", "water.enabled=true",
+                 "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
+                 "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
     sim.set_velocities([0], (v0, 0, 0))
@@ -561,9 +566,9 @@ def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
 
 def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) -> dict:
     """A particle released at rest deep in water (no drag) rises with g (rho_w/rho_i - 1)."""
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "bed.kind=none", "water.enabled=true", "drag.water=0",
-                             "drag.air=0", "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
-                             "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", "bed.kind=none", "water.enabled=true", "drag.water=0",
+                 "drag.air=0", "water.sea_level=0", "fracture.enabled=false", "fracture.after_time=0",
+                 "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
     v0 = float(sim.state()["vel"][0, 2])
@@ -582,10 +587,10 @@ def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, 
     Each particle gets the same small velocity with gravity off; C = -F/v from
     the force YADE's LinearDragEngines applied in one step.
     """
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "bed.kind=flat", f"bed.z={bed_z}",
-                             f"bed.friction={friction}", "water.enabled=true", "water.sea_level=0",
-                             "fracture.enabled=false", "fracture.after_time=0", "damping.mode=contact",
-                             "run.duration=1", "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", "gravity.g=0", "bed.kind=flat", f"bed.z={bed_z}",
+                 f"bed.friction={friction}", "water.enabled=true", "water.sea_level=0",
+                 "fracture.enabled=false", "fracture.after_time=0", "damping.mode=contact",
+                 "run.duration=1", "run.output_interval=1"])
     z = np.linspace(bed_z + 0.5 * d, 2 * d, n)
     pos = np.column_stack([3 * d * np.arange(n), np.zeros(n), z])  # far apart: no contacts
     pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
@@ -668,10 +673,10 @@ def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, no
     failure stress sigma_f. LEFM: sigma_f Y sqrt(pi a) = K_c, which for HiDEM
     grows as sqrt(d) at fixed eps_c.
     """
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "gravity.g=0", "water.enabled=false", "drag.air=0",
-                             "bed.kind=none", "fracture.enabled=true", "fracture.after_time=0",
-                             "damping.mode=viscous", "damping.pair_ratio=0.5", "fracture.check_interval=1",
-                             "run.duration=100", "run.output_interval=1"])
+    cfg = _load([f"particles.diameter={d}", "gravity.g=0", "water.enabled=false", "drag.air=0",
+                 "bed.kind=none", "fracture.enabled=true", "fracture.after_time=0",
+                 "damping.mode=viscous", "damping.pair_ratio=0.5", "fracture.check_interval=1",
+                 "run.duration=100", "run.output_interval=1"])
     Wy = periods * math.sqrt(3) * d
     margin = 4 * d
     box = np.array([length + 2 * margin, Wy, height + 2 * margin])
@@ -732,9 +737,9 @@ def long_stability(steps: int = 100000, d: float = 2.0, dt_safety: float = 0.9) 
     Returns the largest speed and kinetic energy seen and whether the health
     checks (NaN, runaway speed, leaving the domain) stayed quiet.
     """
-    cfg = load_config(None, STEP + [f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
-                             "water.sea_level=5", "bed.kind=flat", "bed.z=0", "fracture.after_time=0",
-                             "run.duration=1000", "particles.min_layers=3", f"run.dt_safety={dt_safety}"])
+    cfg = _load([f"particles.diameter={d}", "scene.length=12", "scene.width=8", "scene.height=10",
+                 "water.sea_level=5", "bed.kind=flat", "bed.z=0", "fracture.after_time=0",
+                 "run.duration=1000", "particles.min_layers=3", f"run.dt_safety={dt_safety}"])
     from glacier_setup.packing import build_packing
 
     pk = build_packing(cfg)

@@ -134,8 +134,6 @@ class Progress:
         self.tty = sys.stderr.isatty()
         self.bar = None
         self.last_pct = -1
-        self.t_wall = time.perf_counter()
-        self.last_iter = 0
         if enabled and self.tty:
             from tqdm import tqdm
 

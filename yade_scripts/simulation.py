@@ -642,13 +642,13 @@ class Simulation:
             if len(loads) >= 5:
                 typical = float(np.median(loads))
                 self.median_overload = max(self.median_overload, typical)
-                if cfg.max_overload > 0 and typical > cfg.max_overload and self.dt > self.dt_critical:
-                    # bonds stretched far past eps_c within a few steps at a step above the critical one: the
-                    # integration is blowing up; say so rather than blame the check interval
-                    raise UnstableError(
-                        f"{len(loads)} bonds were stretched to {typical:.3g} x eps_c (median) within "
-                        f"{cfg.check_interval} steps at t = {self.time:.6g} s (step {self.iter})", self._hint())
                 if cfg.max_overload > 0 and typical > cfg.max_overload:
+                    if self.dt > self.dt_critical:
+                        # bonds stretched far past eps_c within a few steps at a step above the critical one:
+                        # the integration is blowing up; say so rather than blame the check interval
+                        raise UnstableError(
+                            f"{len(loads)} bonds were stretched to {typical:.3g} x eps_c (median) within "
+                            f"{cfg.check_interval} steps at t = {self.time:.6g} s (step {self.iter})", self._hint())
                     raise UnstableError(
                         f"{len(loads)} bonds were loaded to {typical:.2f} x eps_c (median) before the breakage check "
                         f"at t = {self.time:.6g} s (step {self.iter}): fracture.check_interval = "

@@ -77,32 +77,27 @@ def _cost(s: dict) -> float:
     return 1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1)
 
 
-def measured_memory_per_particle() -> float | None:
-    """Marginal memory per particle (bytes) measured by benchmarks/bench_step.py at its largest block, or None."""
+def _bench_largest(column: str, threads: str | None = None) -> float | None:
+    """``column`` of benchmarks/bench_step.py's largest block (optionally at one thread count), or None."""
     path = ROOT / "benchmarks" / "results" / "step.csv"
     if not path.exists():
         return None
     import csv
 
-    rows = list(csv.DictReader(path.open()))
+    rows = [r for r in csv.DictReader(path.open()) if threads is None or r["threads"] == threads]
     if not rows:
         return None
-    big = max(rows, key=lambda r: int(r["n_particles"]))
-    return float(big["marginal_memory_bytes_per_particle"])
+    return float(max(rows, key=lambda r: int(r["n_particles"]))[column])
+
+
+def measured_memory_per_particle() -> float | None:
+    """Marginal memory per particle (bytes) measured by benchmarks/bench_step.py at its largest block, or None."""
+    return _bench_largest("marginal_memory_bytes_per_particle")
 
 
 def measured_step_cost() -> float | None:
     """us per particle-step of the default physics (1 thread) at bench_step.py's largest block, or None."""
-    path = ROOT / "benchmarks" / "results" / "step.csv"
-    if not path.exists():
-        return None
-    import csv
-
-    rows = [r for r in csv.DictReader(path.open()) if r["threads"] == "1"]
-    if not rows:
-        return None
-    big = max(rows, key=lambda r: int(r["n_particles"]))
-    return float(big["viscous5_us_per_particle_step"])  # the shipped default: viscous damping every 5 steps
+    return _bench_largest("viscous5_us_per_particle_step", threads="1")  # the default: viscous every 5 steps
 
 
 def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
@@ -333,7 +328,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               f"![energy]({rel}/undercuts_energy_compare.png)", ""]
     # ---------------------------------------------------------------- seed sizes on a large machine
     if costs:
-        bench = measured_step_cost()
+        bench, mem = measured_step_cost(), measured_memory_per_particle()
         c, where = ((bench, "measured by benchmarks/bench_step.py at its largest block, one thread, default "
                      "physics, idle machine") if bench else
                     (float(np.median(costs)), "the median of the runs above, one thread, default physics"))
@@ -342,9 +337,9 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               "the waterline notch; `configs/sweeps/seed_particle_size.toml` runs it at the seed's sizes. Cost "
               f"estimated as {c:.2f} us per particle-step ({where}) times particles times steps, assuming linear "
               "scaling (docs/performance.md), on one core; memory at "
-              + (f"{measured_memory_per_particle() / 1024:.1f} kB per particle (the marginal memory measured by "
+              + (f"{mem / 1024:.1f} kB per particle (the marginal memory measured by "
                  "benchmarks/bench_step.py: YADE's bodies, bonds and contacts plus the Python arrays)."
-                 if measured_memory_per_particle() else "memory not estimated (run benchmarks/bench_step.py)."), "",
+                 if mem else "memory not estimated (run benchmarks/bench_step.py)."), "",
               "| d (m) | particles | dt (fracture phase) | steps for 15 s | core-hours | memory (GB) |", "|---|---|---|---|---|---|"]
         for e in seed_size_estimates(c):
             L.append(f"| {e['d']:g} | {e['particles'] / 1e6:.1f} M | {e['dt_label']} ({e['dt']:.2g} s) | "
