@@ -19,7 +19,7 @@ help:
 
 setup: $(STAMP)
 
-$(STAMP): setup.sh pyproject.toml
+$(STAMP): setup.sh pyproject.toml yade_scripts/_bulkref.c
 	./setup.sh
 	@touch $(STAMP)
 

@@ -1,19 +1,23 @@
-"""Per-step cost of the full physics against a bare YADE cohesive step, same block, same process.
+"""Per-step cost of the full model against a bare YADE cohesive step, and of each labelled engine.
 
-For each block size (about 2k, 10k and 60k particles by default) and thread
-count (1, 2), one process builds a bonded block standing on a flat bed,
-half under water (drag zones, buoyancy and bed zone all active), with
-fracture enabled (the combined breakage check runs), and times:
+For each block size (about 2k, 10k and 60k particles by default), thread count
+(1, 2) and damping variant, one process builds a bonded block standing on a
+flat bed, half under water (drag zones, buoyancy and bed zone all active), with
+fracture enabled (the combined breakage check runs), and times, interleaved in
+the same process (medians of 3):
 
-* ``bare``: YADE's own step only (ForceResetter, collider, cohesive + Hertz
-  laws, NewtonIntegrator; no drag engines, no Python);
-* ``default``: the full physics with configs/defaults.toml settings (what
-  ``hidem run`` does per step, incl. series sampling and health checks);
-* ``viscous``, ``viscous5``, ``newton``, ``contact``: the damping variants.
+* ``bare``: YADE's own step only: ForceResetter, collider, InteractionLoop
+  (cohesive + Hertz laws), NewtonIntegrator; no drag engines, no PyRunners;
+* ``full``: every engine of the model (``O.engines`` as a run has it).
 
-Prints microseconds per particle-step and the ratio to ``bare`` (measured in
-the same process), setup time, peak memory per particle and where the time
-goes (YADE engines and the Python parts). Writes benchmarks/results/step.csv.
+Variants: ``default`` (configs/defaults.toml), ``viscous1`` (pair damping every
+step), ``newton`` (YADE's non-viscous damping instead of pair damping),
+``contact`` (no pair damping). For the default variant YADE's timing stats
+(``O.timingEnabled``) give the share of each labelled engine.
+
+Prints microseconds per particle-step and the ratio full / bare, setup time,
+memory per particle and where the time goes. Writes
+benchmarks/results/step.csv (one row per size, threads and variant).
 
     .venv/bin/python benchmarks/bench_step.py [--sizes 2000 10000 60000] [--threads 1 2] [--steps 60]
 """
@@ -33,13 +37,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-MODES = {
-    "default": {},
-    "viscous": {"damping.mode": "viscous", "damping.interval": 1},
-    "viscous5": {"damping.mode": "viscous", "damping.interval": 5},
-    "newton": {"damping.mode": "newton"},
-    "contact": {"damping.mode": "contact"},
+VARIANTS = {
+    "default": [],
+    "viscous1": ["damping.interval=1"],
+    "newton": ["damping.mode=newton"],
+    "contact": ["damping.mode=contact"],
 }
+BARE = ("force_reset", "collider", "contacts", "newton")
 
 
 def block_overrides(n: int, d: float = 2.0) -> list[str]:
@@ -50,73 +54,55 @@ def block_overrides(n: int, d: float = 2.0) -> list[str]:
             "run.duration=1000"]
 
 
-def worker(n: int, threads: int, steps: int) -> dict:
+def worker(n: int, threads: int, steps: int, variant: str) -> dict:
     from glacier_setup.config import load_config
     from glacier_setup.packing import build_packing
 
     t0 = time.perf_counter()
-    cfg = load_config(None, block_overrides(n) + [f"run.threads={threads}"])
+    cfg = load_config(None, block_overrides(n) + [f"run.threads={threads}"] + VARIANTS[variant])
     pk = build_packing(cfg)
     from yade_scripts.simulation import Simulation
 
     sim = Simulation(cfg, pk)
     setup = time.perf_counter() - t0
     O = sim.O
-    sim.enable_fracture()
-    sim.advance(20)
-    series_every = max(1, int(cfg.series_interval / sim.dt))
-    lo, hi = pk.positions.min(axis=0) - 100, pk.positions.max(axis=0) + 100
-    full_engines = list(O.engines)
-    bare_engines = [e for e in full_engines if type(e).__name__ != "LinearDragEngine"]
-    res = dict(n_particles=pk.n_particles, n_bonds=pk.n_bonds, threads=threads, setup_s=setup, dt=sim.dt,
-               packing_s=pk.timings["total"], default_damping_interval=cfg.damping.interval)
+    sim.advance(20)  # past the phase switch (after_time = 0): fracture on, the run's own step and damping
+    full = list(O.engines)
+    bare = [e for e in full if e.label in BARE]
+    res = dict(n_particles=pk.n_particles, n_bonds=pk.n_bonds, threads=threads, variant=variant, setup_s=setup,
+               dt=sim.dt, packing_s=pk.timings["total"], damping_interval=cfg.damping.interval,
+               state_layer=sim.state.write_path)
 
-    def run_full():
-        for _ in range(steps):
-            sim.advance()
-            if sim.iter % series_every == 0:
-                sim.kinetic_energy()
-                sim.health_check(lo, hi)
-
-    def timed(fn):
+    def timed(engines):
+        O.engines = engines
         t = time.perf_counter()
-        fn()
+        sim.advance(steps)
         return (time.perf_counter() - t) / steps
 
-    # interleave bare and full measurements (ratios from the same process, medians of 3)
-    samples = {k: [] for k in ["bare", *MODES]}
-    base_cfg = sim.cfg
-    python_share = {}
-    for _ in range(3):
-        O.engines = bare_engines
-        samples["bare"].append(timed(lambda: [O.step() for _ in range(steps)]))
-        O.engines = full_engines
-        for mode, over in MODES.items():
-            sim.cfg = base_cfg.replace(**over) if over else base_cfg
-            sim.newton.damping = sim.cfg.damping.newton if sim.cfg.damping.mode == "newton" else 0.0
-            p0 = sim.timings["python"]
-            samples[mode].append(timed(run_full))
-            python_share[mode] = (sim.timings["python"] - p0) / steps
-    sim.cfg = base_cfg
+    samples = {"bare": [], "full": []}
+    for _ in range(3):  # interleaved: ratios from the same process and moment, medians of 3
+        samples["bare"].append(timed(bare))
+        samples["full"].append(timed(full))
+    O.engines = full
     med = {k: sorted(v)[1] for k, v in samples.items()}
     for k, v in med.items():
         res[f"{k}_us_per_particle_step"] = 1e6 * v / pk.n_particles
-        res[f"{k}_ratio"] = v / med["bare"]
-        if k in python_share:
-            res[f"{k}_python_share"] = python_share[k] / v
-    # where the time goes (YADE's own timers, full default physics)
+    res["ratio"] = med["full"] / med["bare"]
+    # where the time goes: YADE's timing stats of every labelled engine over one more full measurement
     O.timingEnabled = True
     for e in O.engines:
         e.execTime = 0
     t = time.perf_counter()
-    run_full()
+    sim.advance(steps)
     wall = time.perf_counter() - t
     parts = {}
     for e in O.engines:
-        name = type(e).__name__
-        parts[name] = parts.get(name, 0.0) + e.execTime * 1e-9
-    parts["Python side (damping, zones, breakage, state I/O, checks)"] = max(wall - sum(parts.values()), 0.0)
-    res["breakdown"] = {k: v / wall for k, v in parts.items()}
+        lab = "drag levels" if e.label.startswith("drag_0") else e.label
+        parts[lab] = parts.get(lab, 0.0) + e.execTime * 1e-9
+    parts["(outside the engines)"] = max(wall - sum(parts.values()), 0.0)
+    res["engine_us_per_particle_step"] = {k: 1e6 * v / steps / pk.n_particles for k, v in parts.items()}
+    res["engine_share"] = {k: v / wall for k, v in parts.items()}
+    res["reads_per_step"] = sim.state.reads / max(sim.iter, 1)
     res["peak_memory_MB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     res["memory_bytes_per_particle"] = res["peak_memory_MB"] * 2 ** 20 / pk.n_particles
     return res
@@ -126,48 +112,53 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", type=int, nargs="+", default=[2000, 10000, 60000])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     ap.add_argument("--steps", type=int, default=60)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "step.csv"))
-    ap.add_argument("--worker", nargs=3, type=int, metavar=("N", "THREADS", "STEPS"), help=argparse.SUPPRESS)
+    ap.add_argument("--worker", nargs=4, metavar=("N", "THREADS", "STEPS", "VARIANT"), help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.worker:
-        print(json.dumps(worker(*a.worker)))
+        n, th, st, var = a.worker
+        print(json.dumps(worker(int(n), int(th), int(st), var)))
         return 0
     rows = []
     for n in a.sizes:
         for th in a.threads:
-            steps = max(10, int(a.steps * min(1.0, 10000 / n) ** 0.5))
-            p = subprocess.run([sys.executable, __file__, "--worker", str(n), str(th), str(steps)], capture_output=True,
-                               text=True, env=dict(os.environ, OMP_NUM_THREADS=str(th)))
-            if p.returncode != 0:
-                print(p.stderr[-2000:], file=sys.stderr)
-                return 1
-            r = json.loads(p.stdout.strip().splitlines()[-1])
-            rows.append(r)
-            br = ", ".join(f"{k} {100 * v:.0f}%" for k, v in sorted(r["breakdown"].items(), key=lambda kv: -kv[1])
-                           if v >= 0.01)
-            print(f"{r['n_particles']:>7} particles, {r['n_bonds']:>7} bonds, {th} thread(s): bare "
-                  f"{r['bare_us_per_particle_step']:.2f} us/particle-step; default x{r['default_ratio']:.2f}, "
-                  f"viscous x{r['viscous_ratio']:.2f}, viscous every 5 x{r['viscous5_ratio']:.2f}, newton "
-                  f"x{r['newton_ratio']:.2f}, contact x{r['contact_ratio']:.2f}; setup {r['setup_s']:.1f} s; "
-                  f"{r['memory_bytes_per_particle'] / 1024:.1f} kB/particle\n    time in default: {br}")
+            for var in a.variants:
+                steps = max(20, int(a.steps * min(1.0, 10000 / n) ** 0.5))
+                p = subprocess.run([sys.executable, __file__, "--worker", str(n), str(th), str(steps), var],
+                                   capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(th)))
+                if p.returncode != 0:
+                    print(p.stderr[-2000:], file=sys.stderr)
+                    return 1
+                r = json.loads(p.stdout.strip().splitlines()[-1])
+                rows.append(r)
+                line = (f"{r['n_particles']:>7} particles, {r['n_bonds']:>7} bonds, {th} thread(s), {var:<8}: bare "
+                        f"{r['bare_us_per_particle_step']:.2f}, full {r['full_us_per_particle_step']:.2f} "
+                        f"us/particle-step = x{r['ratio']:.2f}; {r['reads_per_step']:.2f} state reads/step")
+                print(line, flush=True)
+                if var == "default":
+                    br = ", ".join(f"{k} {100 * v:.1f}%" for k, v in
+                                   sorted(r["engine_share"].items(), key=lambda kv: -kv[1]) if v >= 0.005)
+                    print(f"    time per engine: {br}", flush=True)
     for th in a.threads:
-        rs = sorted((r for r in rows if r["threads"] == th), key=lambda r: r["n_particles"])
+        rs = sorted((r for r in rows if r["threads"] == th and r["variant"] == "default"), key=lambda r: r["n_particles"])
         if len(rs) >= 2:
             marg = (rs[-1]["peak_memory_MB"] - rs[0]["peak_memory_MB"]) * 2 ** 20 / (rs[-1]["n_particles"] - rs[0]["n_particles"])
-            spread = max(r["default_us_per_particle_step"] for r in rs) / min(r["default_us_per_particle_step"] for r in rs)
-            print(f"{th} thread(s): memory {marg / 1024:.2f} kB per additional particle; default cost per "
-                  f"particle-step varies x{spread:.2f} from {rs[0]['n_particles']} to {rs[-1]['n_particles']} particles")
+            costs = [r["full_us_per_particle_step"] for r in rs]
+            print(f"{th} thread(s): memory {marg / 1024:.2f} kB per additional particle; default cost per particle-step "
+                  f"varies x{max(costs) / min(costs):.2f} from {rs[0]['n_particles']} to {rs[-1]['n_particles']} particles")
             for r in rs:
                 r["marginal_memory_bytes_per_particle"] = marg
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    keys = list(dict.fromkeys(k for r in rows for k in r if k != "breakdown"))
+    nested = ("engine_us_per_particle_step", "engine_share")
+    keys = list(dict.fromkeys(k for r in rows for k in r if k not in nested))
     with open(out, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys + ["breakdown"], restval="")
+        w = csv.DictWriter(fh, fieldnames=keys + list(nested), restval="")
         w.writeheader()
         for r in rows:
-            w.writerow({**{k: r.get(k, "") for k in keys}, "breakdown": json.dumps(r["breakdown"])})
+            w.writerow({**{k: r.get(k, "") for k in keys}, **{k: json.dumps(r.get(k, {})) for k in nested}})
     print(f"wrote {out}")
     return 0
 

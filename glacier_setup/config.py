@@ -62,9 +62,9 @@ def num_list(unit: str = "", length: tuple[int, ...] | None = None, ge=None):
     return field(metadata=dict(unit=unit, length=length, ge=ge))
 
 
-def num_or_auto(unit: str = "", gt=None):
-    """Metadata for a key that is a positive number or the string "auto"."""
-    return field(metadata=dict(unit=unit, gt=gt, auto=True))
+def num_or_auto(unit: str = "", gt=None, ge=None, le=None, integer: bool = False):
+    """Metadata for a key that is a number (an integer with ``integer``) or the string "auto"."""
+    return field(metadata=dict(unit=unit, gt=gt, ge=ge, le=le, auto=True, integer=integer))
 
 
 # --------------------------------------------------------------------------
@@ -153,7 +153,9 @@ class DampingCfg:
     mode: str = choice("viscous", "newton", "contact")
     pair_ratio: float = num("1", ge=0, le=2)
     newton: float = num("1", ge=0, lt=1)
-    interval: int = num("steps", ge=1, le=1000)
+    interval: Any = num_or_auto("steps", ge=1, le=1000, integer=True)
+    scheme: str = choice("velocity_update", "force")
+    form: str = choice("relative_velocity", "bond_rate")
 
 
 @dataclass(frozen=True)
@@ -421,9 +423,14 @@ def _check_value(key: str, value: Any, hint: Any, meta: dict, where: str) -> tup
     if meta.get("auto"):
         if value == "auto":
             return value, []
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            return None, bad(f'must be "auto" or a number in{u or " s"}')
-        value = float(value)
+        if meta.get("integer"):
+            if isinstance(value, bool) or not (isinstance(value, int) or (isinstance(value, float) and value.is_integer())):
+                return None, bad(f'must be "auto" or an integer number of{u or " steps"}')
+            value = int(value)
+        else:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                return None, bad(f'must be "auto" or a number in{u or " s"}')
+            value = float(value)
     elif hint is bool:
         if not isinstance(value, bool):
             return None, bad("must be true or false")

@@ -174,11 +174,14 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
 
 
 def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray | None = None,
-                           boxsize=None, fixed: np.ndarray | None = None) -> Packing:
+                           boxsize=None, fixed: np.ndarray | None = None,
+                           length0: np.ndarray | None = None) -> Packing:
     """A Packing of given sphere centres (validation scenes): bonds between touching spheres.
 
     The geometry is the bounding box of the centres (padded by d), flat at its
-    lowest particle, with the configured uniform bed friction.
+    lowest particle, with the configured uniform bed friction. ``length0``
+    (m, one per bond) sets the bonds' rest lengths for their strain (default:
+    the initial distances), e.g. a bond that starts pre-stretched.
     """
     from .geometry import Geometry
 
@@ -199,7 +202,12 @@ def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray
         dv -= np.round(dv / np.asarray(boxsize)) * np.asarray(boxsize)
     else:
         dv = pos[bonds[:, 1]] - pos[bonds[:, 0]]
-    length0 = np.sqrt(np.einsum("ij,ij->i", dv, dv))
+    if length0 is None:
+        length0 = np.sqrt(np.einsum("ij,ij->i", dv, dv))
+    else:
+        length0 = np.asarray(length0, dtype=float).copy()
+        if length0.shape != (len(bonds),):
+            raise ValueError(f"length0 has shape {length0.shape}, expected ({len(bonds)},)")
     sets = particle_sets(pos, geom, d, cfg.particles.lattice, 0.0)
     if fixed is not None:
         sets["fixed"] = np.asarray(fixed, dtype=bool)

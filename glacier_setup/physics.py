@@ -197,6 +197,19 @@ def drag_time_step_limit(mass: float, max_coefficient: float) -> float:
     return math.inf if max_coefficient <= 0 else mass / max_coefficient
 
 
+#: Largest product of the pair-damping interval k (steps) and the step ratio s = dt / dt_critical that
+#: "auto" chooses. The damping samples the fastest lattice mode (period about pi / s steps) every k steps;
+#: below the Nyquist limit k s < pi / 2 it damps it, above it pumps it: on the benchmark block broken bonds
+#: converge for k s <= 1.5 and fragment spuriously from k s = 1.8 (docs/performance.md, "Why fracture
+#: needs the step it needs"). 1.25 keeps a margin of 20 % below pi / 2.
+DAMPING_AUTO_KS = 1.25
+
+
+def damping_interval_auto(dt_ratio: float) -> int:
+    """Pair-damping interval (steps) for a step dt = dt_ratio x critical: floor(1.25 / dt_ratio), at least 1."""
+    return max(1, int(math.floor(DAMPING_AUTO_KS / dt_ratio + 1e-9)))
+
+
 def pair_damping_coefficient(ratio: float, kn: float, mass: float) -> float:
     """C' = 2 ratio sqrt(kn m / 2) (kg/s): a fraction of a bonded pair's critical damping.
 

@@ -1,6 +1,6 @@
 """``hidem``: the command line.
 
-    hidem check CONFIG [--set k=v ...]            validate only
+    hidem check CONFIG [--set k=v ...]            validate only (--engines: the scene's engine list)
     hidem run CONFIG --out DIR [--set k=v ...]    the two-phase run into a run folder
     hidem run --resume DIR                        continue from the newest checkpoint
     hidem post DIR [DIR ...] [--compare OUT]      figures, VTK, summary.json
@@ -48,7 +48,20 @@ def cmd_check(args) -> int:
         msg += (f"; {packing.n_particles} particles, {packing.n_bonds} bonds, critical dt "
                 f"{info['dt_critical']:.4g} s")
     print(msg)
+    if args.engines:
+        from .runner import prepare
+        from .simulation import ModelPlan
+
+        packing, _ = prepare(cfg)
+        print_engines(ModelPlan(cfg, packing).engine_plan())
     return 0
+
+
+def print_engines(rows) -> None:
+    """The labelled engine list: label, YADE class, period in steps ("time": planned from simulated time), what."""
+    print(f"{'label':<14} {'YADE class':<22} {'every':>6}  what it does")
+    for e in rows:
+        print(f"{e.label:<14} {e.cls:<22} {e.period or 'time':>6}  {e.what}")
 
 
 def cmd_run(args) -> int:
@@ -105,6 +118,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("config")
     c.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     c.add_argument("--geometry", action="store_true", help="also build the packing and report its size")
+    c.add_argument("--engines", action="store_true",
+                   help="print the labelled YADE engines of the scene it would build (label, class, period, what)")
     c.set_defaults(func=cmd_check)
 
     r = sub.add_parser("run", help="run a configuration into a run folder")

@@ -28,8 +28,9 @@ from glacier_setup.lattice import LAYER_SPACING, fill_columns, periodic_block
 from glacier_setup.packing import packing_from_positions
 
 #: The experiments check static, elastic and slow-loading answers, which do not depend on the step
-#: (the dt-halving check): they run at 0.5 x the critical step whatever run.dt_safety defaults to.
-STEP = ["run.dt=\"auto\"", "run.dt_safety=0.5"]
+#: (the dt-halving check): they run at 0.5 x the critical step whatever run.dt_safety defaults to, with
+#: no fast-settling shortcut and no settling check (each sets up its own loading).
+STEP = ["run.dt=\"auto\"", "run.dt_safety=0.5", "settle.mode=physical", "run.settle_ratio=0"]
 
 #: Overrides that switch off everything but the lattice (no gravity, water, drag, bed, breakage).
 BARE = ["gravity.g=0", "water.enabled=false", "drag.air=0", "drag.water=0", "bed.kind=none",
@@ -80,11 +81,12 @@ def _settle(sim, measure, rtol: float = 1e-4, window: int = 500, max_steps: int 
 
 
 def _relax(sim, max_steps: int, tol: float = 1e-5, every: int = 50) -> int:
+    """Step in blocks of ``every`` until YADE's unbalanced force ratio is below ``tol``; returns the steps taken."""
     utils = sim.utils
-    for k in range(max_steps):
-        sim.advance()
-        if k % every == every - 1 and utils.unbalancedForce() < tol:
-            return k + 1
+    for k in range(every, max_steps + 1, every):
+        sim.advance(every)
+        if utils.unbalancedForce() < tol:
+            return k
     return max_steps
 
 
@@ -122,8 +124,7 @@ def calibration(lattice: str = "hcp", d: float = 1.0, reps=(6, 4, 3), strain: fl
         vg = np.zeros((3, 3))
         vg[axis, axis] = strain / (n_ramp * dt)
         O.cell.velGrad = Matrix3(*vg.ravel())
-        for _ in range(n_ramp):
-            O.step()
+        sim.advance(n_ramp)
         O.cell.velGrad = Matrix3(*np.zeros(9))
         relax_steps.append(_relax(sim, relax_max, tol=relax_tol))
         F = np.array(O.cell.trsf).reshape(3, 3)
@@ -188,7 +189,7 @@ def uniaxial_block(lattice: str = "hcp", d: float = 1.0, size=(16, 8, 8), axis: 
     # the bonds pull the held end towards the block: reaction along +axis
     steps = _settle(sim, lambda: sim.sum_force(lo_ids, tuple(direction)), rtol=relax_tol, max_steps=relax_max)
     force = sim.sum_force(lo_ids, tuple(direction))
-    p = sim.state()["pos"]
+    p = sim.state.get()["pos"]
     u = p - pos
     mid = (c > c.min() + 0.25 * length) & (c < c.max() - 0.25 * length)
     eps_axial = _linear_slope(pos[mid, axis], u[mid, axis])
@@ -228,7 +229,7 @@ def wave(d: float = 1.0, length: int = 120, section: int = 4, v0: float = 0.01) 
     t_max = 1.2 * L / math.sqrt(cfg.ice.young / cfg.ice.density)
     while sim.time < t_max and any(np.isnan(arrival)):
         sim.advance()
-        vel = sim.state()["vel"][:, 0]
+        vel = sim.state.get()["vel"][:, 0]
         for k, idx in enumerate(slices):
             if np.isnan(arrival[k]) and vel[idx].mean() >= 0.5 * v0:
                 arrival[k] = sim.time
@@ -274,10 +275,9 @@ def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float
             T = 2 * math.pi * math.sqrt(rho_i * H_eff / (rho_w * cfg.gravity.g))
             zs, ts = [], []
             while sim.time < periods * T:
-                sim.advance()
-                if sim.iter % 5 == 0:
-                    zs.append(sim.state()["pos"][:, 2].mean())
-                    ts.append(sim.time)
+                sim.advance(5)
+                zs.append(sim.state.get()["pos"][:, 2].mean())
+                ts.append(sim.time)
             zs, ts = np.array(zs), np.array(ts)
             ext = [k for k in range(1, len(zs) - 1) if (zs[k] - zs[k - 1]) * (zs[k + 1] - zs[k]) < 0]
             period = 2 * float(np.mean(np.diff(ts[ext]))) if len(ext) >= 2 else float("nan")
@@ -285,15 +285,14 @@ def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float
                        heave_amplitude=float(zs.max() - zs.min()) / 2, H_eff=H_eff, n_layers=n_layers,
                        n_particles=pk.n_particles)
         else:
-            while sim.time < settle_time:
-                sim.advance()
-            p = sim.state()["pos"]
+            sim.advance(max(1, int(math.ceil((settle_time - sim.time) / sim.dt))))
+            p = sim.state.get()["pos"]
             top = p[:, 2].max() + 0.5 * h
             drift = float(np.abs(p[:, :2].mean(axis=0) - pos[:, :2].mean(axis=0)).max())
             out.update(freeboard=float(top - cfg.water.sea_level), freeboard_expected=fb * H_eff,
                        freeboard_fraction=float(top - cfg.water.sea_level) / H_eff, freeboard_fraction_expected=fb,
                        layer_spacing=h, horizontal_drift=drift, settle_time=settle_time,
-                       residual_speed=float(np.abs(sim.state()["vel"]).max()))
+                       residual_speed=float(np.abs(sim.state.get()["vel"]).max()))
     return out
 
 
@@ -340,10 +339,10 @@ def cantilever(d: float = 1.0, span: int = 48, width: int = 4, depth: int = 6, l
     pk = packing_from_positions(cfg, pos, fixed=fixed, boxsize=box)
     sim = _sim(cfg, pk, periodic_cell=box)
     if dt_factor != 1.0:
-        sim.O.dt = sim.dt = sim.dt * dt_factor
+        sim.set_dt(sim.dt * dt_factor)
     tip = np.flatnonzero(x > x.max() - 0.5 * d)
     sim.set_loads(tip, np.tile([0.0, 0.0, -load / len(tip)], (len(tip), 1)))
-    deflect = lambda: -float((sim.state()["pos"][tip, 2] - pos[tip, 2]).mean())  # noqa: E731
+    deflect = lambda: -float((sim.state.get()["pos"][tip, 2] - pos[tip, 2]).mean())  # noqa: E731
     steps = _settle(sim, deflect, rtol=rtol, window=max(200, int(0.25 * 2 * math.pi / omega1 / sim.dt)),
                     max_steps=max_steps)
     deflection = deflect()
@@ -384,9 +383,7 @@ def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_ti
     t_end = duration if duration is not None else 3.0 * eps_c / strain_rate + after_time
     forces, times, broken = [], [], []
     first_break = None
-    while sim.time < t_end:
-        if not sim.fracture_on and sim.time >= after_time:
-            sim.enable_fracture()
+    while sim.time < t_end:   # the phase engine enables fracture at after_time
         sim.advance()
         nb = int(sim.broken.sum())
         if nb and first_break is None:
@@ -438,7 +435,7 @@ def tension_periodic(lattice: str = "hcp", d: float = 1.0, reps=(8, 4, 3), strai
     first_break = None
     n0 = pk.n_bonds
     while True:
-        O.step()
+        sim.advance()
         if sim.iter % 10 == 0:
             S = np.array(utils.getStress()).reshape(3, 3)
             F = np.array(O.cell.trsf).reshape(3, 3)
@@ -479,10 +476,10 @@ def energy(d: float = 1.0, span: int = 24, width: int = 4, depth: int = 4, mode:
     pk = packing_from_positions(cfg, pos, fixed=x < x.min() + 1.5 * d)
     sim = _sim(cfg, pk, track_energy=True)
     O = sim.O
-    z0 = sim.state()["pos"][:, 2].copy()
+    z0 = sim.state.get()["pos"][:, 2].copy()
     e_start = dict(O.energy.items())
     sim.advance(steps)
-    s = sim.state()
+    s = sim.state.get()
     free = ~pk.sets["fixed"]
     w_grav = float(pk.mass * cfg.gravity.g * np.sum(z0[free] - s["pos"][free, 2]))
     v, w = s["vel"], s["angvel"]
@@ -508,9 +505,9 @@ def hertz(d: float = 1.0, speed: float = 0.01, max_overlap: float = 0.01, restit
     sim.set_velocities([1], (-speed, 0, 0))
     deltas, forces = [], []
     while True:
-        p = sim.state()["pos"]
+        p = sim.state.get()["pos"]
         delta = d - (p[1, 0] - p[0, 0])  # overlap at which this step evaluates the contact force
-        O.step()
+        sim.advance()
         if delta > 0:
             deltas.append(delta)
             forces.append(-sim.sum_force([0]))
@@ -531,14 +528,14 @@ def collision(d: float = 1.0, restitution: float = 0.5, impact_speed: float = 0.
     sim.set_velocities([1], (-impact_speed, 0, 0))
     touched = False
     while sim.time < 100 * d / impact_speed:
-        O.step()
-        p = sim.state()["pos"]
+        sim.advance()
+        p = sim.state.get()["pos"]
         gap = p[1, 0] - p[0, 0] - d
         if gap < 0:
             touched = True
         elif touched and gap > 0.001 * d:
             break
-    v_after = float(sim.state()["vel"][1, 0])
+    v_after = float(sim.state.get()["vel"][1, 0])
     return dict(d=d, restitution=restitution, impact_speed=impact_speed, rebound_speed=v_after,
                 measured_restitution=v_after / impact_speed)
 
@@ -557,7 +554,7 @@ def drag_decay(d: float = 2.0, v0: float = 1.0, depth: float = 20.0) -> dict:
     while sim.time < 2 * tau:
         sim.advance()
         ts.append(sim.time)
-        vs.append(float(sim.state()["vel"][0, 0]))
+        vs.append(float(sim.state.get()["vel"][0, 0]))
     ts, vs = np.array(ts), np.array(vs)
     rate = -_linear_slope(ts, np.log(vs))
     return dict(d=d, mass=pk.mass, coefficient=C, rate=rate, rate_expected=C / pk.mass, dt=sim.dt,
@@ -571,11 +568,11 @@ def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) ->
                  "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
     pk = packing_from_positions(cfg, np.array([[0.0, 0.0, -depth]]), bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    v0 = float(sim.state()["vel"][0, 2])
+    v0 = float(sim.state.get()["vel"][0, 2])
     t0 = sim.time
     while sim.time < duration:
         sim.advance()
-    acc = (float(sim.state()["vel"][0, 2]) - v0) / (sim.time - t0)
+    acc = (float(sim.state.get()["vel"][0, 2]) - v0) / (sim.time - t0)
     force = float(sim.O.forces.permF(0)[2])
     return dict(d=d, acceleration=acc, g=cfg.gravity.g, rho_i=cfg.ice.density, rho_w=cfg.water.density,
                 perm_force=force, mass=pk.mass)
@@ -596,12 +593,12 @@ def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, 
     pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
     O = sim.O
-    sim.update_zones(force=True)
+    sim.update_zones()
     v = 1e-3
     sim.set_velocities(range(n), (v, 0, 0))
-    O.step()
+    sim.advance()
     F = np.array([sim.sum_force([i], (1, 0, 0)) for i in range(n)])
-    p = sim.state()["pos"]
+    p = sim.state.get()["pos"]
     return dict(d=d, z=p[:, 2].tolist(), coefficient=(-F / v).tolist(), bed_z=bed_z, friction=friction,
                 air=cfg.drag.air * d * d, water=cfg.drag.water * d * d,
                 bed=cfg.drag.friction_scale * friction * d * d, levels=cfg.drag.levels,
@@ -623,7 +620,7 @@ def bond_pull(d: float = 1.0, rate: float = 1e-3, check_interval: int = 10) -> d
     last = 0.0
     while sim.count_bonds() == 1 and sim.time < 10 * cfg.fracture.strain_threshold / rate:
         last = float(sim.bond_strain()[0])
-        O.step()
+        sim.advance()
     return dict(d=d, strain_at_break=last, step_strain=rate * sim.dt, eps_c=cfg.fracture.strain_threshold,
                 broken=sim.count_bonds() == 0)
 
@@ -637,29 +634,27 @@ def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_i
     """
     cfg = config(f"particles.diameter={d}", "fracture.enabled=true", f"fracture.check_interval={check_interval}")
     pos = np.array([[0.0, 0.0, 0.0], [d * (1.0 + stretch), 0.0, 0.0]])
-    pk = packing_from_positions(cfg, pos, bonds=np.array([[0, 1]]))
-    pk.length0[:] = d  # strain measured from the touching length: the bond starts stretched by ``stretch``
+    # strain measured from the touching length: the bond starts stretched by ``stretch``
+    pk = packing_from_positions(cfg, pos, bonds=np.array([[0, 1]]), length0=np.array([d]))
     sim = _sim(cfg, pk)
     O = sim.O
     sim.block([0], "xyzXYZ")
     sim.block([1], "xyzXYZ")
     sim.enable_fracture()
-    V = sim.Vector3
-    w = (0.0, omega, 0.0) if mode == "bend" else (omega, 0.0, 0.0)
-    O.bodies[1].state.angVel = V(*w)
-    last_angle = 0.0
+    sim.set_angular_velocity(1, (0.0, omega, 0.0) if mode == "bend" else (omega, 0.0, 0.0))
+    angle = strain = 0.0
     broken_by = None
     while sim.time < 10 * cfg.fracture.strain_threshold / (cfg.fracture.bending_weight * omega):
-        O.step()
-        n = sim.check_breakage()
-        if n:
-            broken_by = "rule"
+        # the breakage engine checks the state at the start of a step: the one measured here
+        angle = float(ph.relative_rotation(sim.state.get().ori, pk.bonds)[0])
+        strain = float(sim.bond_strain()[0])
+        sim.advance()
+        if sim.broken[0]:
+            broken_by = "rule" if strain < cfg.fracture.strain_threshold else "tension"
             break
-        s = sim.state()
-        last_angle = float(ph.relative_rotation(s["ori"], pk.bonds)[0])
-    return dict(d=d, mode=mode, omega=omega, angle_at_break=last_angle, step_angle=omega * sim.dt * check_interval,
+    return dict(d=d, mode=mode, omega=omega, angle_at_break=angle, step_angle=omega * sim.dt * check_interval,
                 eps_c=cfg.fracture.strain_threshold, w=cfg.fracture.bending_weight, stretch=stretch,
-                strain=float(sim.bond_strain()[0]), broken=bool(sim.broken[0]), broken_by=broken_by)
+                strain=strain, broken=bool(sim.broken[0]), broken_by=broken_by)
 
 
 def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, notch: float = 4.0,
@@ -692,10 +687,7 @@ def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, no
     crosses = ((x[i] - xc) * (x[j] - xc) < 0) & (np.minimum(z[i], z[j]) > ztop - notch)
     sim = _sim(cfg, pk, periodic_cell=box)
     O = sim.O
-    for k in np.flatnonzero(crosses):
-        O.interactions.erase(int(pk.bonds[k, 0]), int(pk.bonds[k, 1]))
-    sim.broken[crosses] = True
-    sim._laplacian = None
+    sim.cut_bonds(crosses)
     lo = np.flatnonzero(x < x.min() + 0.75 * d)
     hi = np.flatnonzero(x > x.max() - 0.75 * d)
     sim.block(lo, "x")
@@ -754,7 +746,7 @@ def long_stability(steps: int = 100000, d: float = 2.0, dt_safety: float = 0.9) 
         for k in range(steps // 100):
             sim.advance(100)
             sim.health_check(lo, hi)
-            v = sim.state()["vel"]
+            v = sim.state.get()["vel"]
             vmax = max(vmax, float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v)))))
             kemax = max(kemax, sim.kinetic_energy())
     except UnstableError as exc:
@@ -777,13 +769,168 @@ def scene_bonds(config_path: str = "configs/demo.toml", overrides=()) -> dict:
                 n_bed_bodies=len(sim.bed_ids), dt=sim.dt, dt_critical=sim.dt_critical)
 
 
+def state_layer_leak(n: int = 10000, writes: int = 5000, plain_writes: int = 20) -> dict:
+    """Resident memory and reference counts around bulk velocity writes of ``n`` bodies.
+
+    First ``plain_writes`` writes straight through YADE's bulk setter (the
+    leak, measured), then ``writes`` writes through the state layer (the
+    helper releases what the setter keeps). Memory is the resident set size
+    (/proc/self/statm) after a warm-up of 50 writes and after all writes.
+    """
+    import sys as _sys
+
+    from .state import StateLayer
+    from .yadeenv import load_yade
+
+    load_yade(1)
+    from yade import O, utils, wrapper as w
+
+    O.reset()
+    O.bodies.append([utils.sphere((3.0 * i, 0.0, 0.0), 1.0) for i in range(n)])
+    layer = StateLayer(O, w, n)
+
+    def rss() -> float:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * 4096 / 2 ** 20
+
+    sd = w.Subdomain()
+    ids = list(range(n))
+    m0 = rss()
+    for _ in range(plain_writes):
+        sd.setStateValuesFromIds(ids, layer.get().raw.ravel().tolist())
+    plain_growth = rss() - m0
+    vel = np.zeros((n, 3))
+    for _ in range(50):
+        layer.invalidate()
+        layer.write_velocities(vel, vel)
+    m1 = rss()
+    for k in range(writes):
+        layer.invalidate()
+        vel[:, 0] = 1e-6 * k
+        layer.write_velocities(vel, vel)
+    m2 = rss()
+    # reference counts of the values of one write, before and after it
+    raw = layer.get().raw
+    values = raw.ravel().tolist()
+    before = [_sys.getrefcount(v) for v in values[:1000]]
+    from . import _bulkref
+
+    released = _bulkref.call(sd.setStateValuesFromIds, ids, values)
+    after = [_sys.getrefcount(v) for v in values[:1000]]
+    check = np.array(sd.getStateValuesFromIds([n - 1])).tolist()  # pos 0-2, vel 3-5, ...
+    return dict(n=n, writes=writes, write_path=layer.write_path, reason=layer.write_reason,
+                rss_before_MB=m1, rss_after_MB=m2, growth_MB=m2 - m1, plain_writes=plain_writes,
+                plain_growth_MB=plain_growth, refcounts_restored=before == after, released_per_value=released / len(values),
+                last_velocity=check[3], expected_last_velocity=1e-6 * (writes - 1))
+
+
+def shear_slip(scheme: str = "force", d: float = 1.0, dt_safety: float = 0.5, ratio: float = 0.05,
+               strain: float = 1e-4, periods: float = 40.0) -> dict:
+    """One bond pushed sideways and let go, damped to rest: does its shear spring end where the positions are?
+
+    Particle 0 is held; particle 1 may only translate (rotations held). A
+    constant force F = ks u0 across the bond (u0 = ``strain`` x d) acts for
+    ``periods`` shear periods, is then removed, and the pair damping brings the
+    pair back to rest. With no external force the only equilibrium is the
+    undeformed bond: zero tangential offset and zero shear force. YADE's shear
+    spring is incremental (ScGeom adds the contact-point velocity x dt each
+    step), so a damping that changes the velocities after the positions moved
+    with the undamped ones (``velocity_update``) makes the spring and the
+    positions disagree: the pair comes to rest with an offset and no force.
+    Returns the offset left, in units of u0.
+    """
+    cfg = config(f"particles.diameter={d}", "damping.mode=viscous", f"damping.pair_ratio={ratio}",
+                 f"damping.scheme={scheme}", "damping.interval=1", f"run.dt_safety={dt_safety}")
+    pos = np.array([[0.0, 0.0, 0.0], [d, 0.0, 0.0]])
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    sim.block([0], "xyzXYZ")
+    sim.block([1], "XYZ")
+    u0 = strain * d
+    # the lateral stiffness of the held-held bond: YADE's shear spring plus the bending spring's share
+    omega = math.sqrt(sim.stiff.ks / pk.mass)
+    steps = int(periods * 2 * math.pi / omega / sim.dt)
+    sim.set_loads([1], [0.0, sim.stiff.ks * u0, 0.0])
+    sim.advance(steps)
+    loaded = float(sim.state.get().pos[1, 1])
+    sim.set_loads([1], [0.0, 0.0, 0.0])
+    sim.advance(steps)
+    s = sim.state.get()
+    offset = float(s.pos[1, 1])
+    fs = float(sim.O.interactions[0, 1].phys.shearForce[1])
+    return dict(scheme=scheme, dt=sim.dt, dt_safety=dt_safety, ratio=ratio, u0=u0, loaded_offset=loaded,
+                offset=offset, offset_over_u0=offset / u0, shear_force=fs, shear_force_over_ks_u0=fs / (sim.stiff.ks * u0),
+                residual_speed=float(np.abs(s.vel[1]).max()), steps=sim.iter)
+
+
+def rigid_rotation(form: str = "bond_rate", d: float = 1.0, size=(6, 4, 4), omega: float = 0.05,
+                   duration: float = 2.0, ratio: float = 0.05) -> dict:
+    """A free bonded block set spinning rigidly about z (no gravity, drag or bed): is the rotation damped?
+
+    No external force or torque acts: the angular momentum about the centre of
+    mass L = sum m (x - c) x v + I w must stay constant, and a rigid rotation
+    deforms no bond. Returns L_z and the kinetic energy at the end relative to
+    the start.
+    """
+    cfg = config(f"particles.diameter={d}", "damping.mode=viscous", f"damping.pair_ratio={ratio}",
+                 f"damping.form={form}", "damping.scheme=force")
+    L, W, H = (np.asarray(size, dtype=float) * d)
+    pos = box_positions("hcp", d, L, W, H)
+    pk = packing_from_positions(cfg, pos)
+    sim = _sim(cfg, pk)
+    c = pos.mean(axis=0)
+    w = np.array([0.0, 0.0, omega])
+    sim.set_velocities(range(pk.n_particles), np.cross(w, pos - c))
+    for i in range(pk.n_particles):
+        sim.set_angular_velocity(i, w)
+
+    def momentum():
+        s = sim.state.get()
+        cm = s.pos.mean(axis=0)
+        Lz = pk.mass * np.cross(s.pos - cm, s.vel)[:, 2].sum() + sim.inertia * s.angvel[:, 2].sum()
+        ke = 0.5 * pk.mass * np.einsum("ij,ij->", s.vel, s.vel) + 0.5 * sim.inertia * np.einsum("ij,ij->", s.angvel, s.angvel)
+        return float(Lz), float(ke)
+
+    L0, K0 = momentum()
+    sim.advance(max(1, int(duration / sim.dt)))
+    L1, K1 = momentum()
+    return dict(form=form, n_particles=pk.n_particles, duration=sim.time, L_ratio=L1 / L0, KE_ratio=K1 / K0,
+                dissipated=sim.dissipated["viscous"], KE0=K0, dt=sim.dt)
+
+
+def advance_path(config_path: str = "configs/bench_block.toml", overrides=(), steps: int = 3000,
+                 path: str = "run") -> dict:
+    """Advance a configured scene ``steps`` steps by ``O.run(n, True)`` ("run") or ``O.step()`` ("step").
+
+    Both only run ``O.engines``; returns the final positions, broken bonds and
+    the number of times each model engine fired.
+    """
+    from glacier_setup.packing import build_packing
+
+    cfg = load_config(config_path, list(overrides))
+    pk = build_packing(cfg)
+    sim = _sim(cfg, pk)
+    O = sim.O
+    if path == "run":
+        O.run(int(steps), True)
+    else:
+        for _ in range(int(steps)):
+            O.step()
+    sim.state.invalidate()
+    fired = {e.label: int(e.nDone) for e in O.engines if type(e).__name__ == "PyRunner"}
+    return dict(path=path, iter=sim.iter, time=sim.time, position=sim.state.get().pos.tolist(),
+                broken=int(sim.broken.sum()), fracture_on=sim.fracture_on, fired=fired,
+                series_samples=len(sim.output.series["time"]))
+
+
 # --------------------------------------------------------------------------
 # registry and command line
 # --------------------------------------------------------------------------
 
 EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
                                        collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate,
-                                       notched_plate, long_stability, scene_bonds)}
+                                       notched_plate, long_stability, scene_bonds, state_layer_leak, advance_path,
+                                       shear_slip, rigid_rotation)}
 
 
 def main(argv=None) -> int:

@@ -5,23 +5,29 @@
 1. builds the packing (``glacier_setup``) and checks the time step before any
    folder is created (bad input never leaves a folder that looks complete);
 2. writes ``config.resolved.toml``, ``manifest.json`` (``completed: false``)
-   and starts ``log.txt``;
-3. settles with breaking disabled until ``fracture.after_time``, then lets
-   bonds break until ``run.duration``; series every ``series_interval``,
-   frames every ``output_interval`` and at the end;
+   and starts ``log.txt`` with the scene's engine list;
+3. advances the model with ``O.run(n, True)`` in chunks of about a second of
+   wall time: every term of the model is an engine in ``O.engines``
+   (:mod:`yade_scripts.simulation`), including the settle -> fracture switch
+   at ``fracture.after_time``, the series every ``series_interval`` and the
+   frames every ``output_interval``; between chunks the runner updates the
+   progress display and the manifest, writes checkpoints and reacts to
+   signals; the final frame is written after the last step;
 4. watches for numerical failure (NaN, runaway speed, particles leaving the
    domain): saves the frames so far plus the last good state, marks the run
    ``failed`` with a reason and a hint, exit code 3;
 5. writes checkpoints every ``run.checkpoint_interval`` s of wall time and on
    SIGTERM/SIGINT (then exits with 128 + signal number); ``--resume`` continues
-   from the newest checkpoint, bit-identically for a single-thread run.
+   from the newest checkpoint (equal to the uninterrupted run to round-off:
+   YADE rebuilds its interaction container in another order on load).
 
-Exit codes: 0 done, 2 bad input, 3 numerically unstable, 128+N interrupted by signal N.
+Exit codes: 0 done, 2 bad input, 3 the run stopped itself, 128+N interrupted by signal N.
 """
 from __future__ import annotations
 
 import json
 import logging
+import math
 import os
 import platform
 import shutil
@@ -38,7 +44,7 @@ from glacier_setup import physics as ph
 from glacier_setup.config import Config, ConfigError, load_config
 from glacier_setup.geometry import GeometryError
 from glacier_setup.packing import Packing, build_packing
-from postprocess.runfolder import SERIES_KEYS, RunWriter, atomic_write_text, read_manifest, write_manifest
+from postprocess.runfolder import RunWriter, atomic_write_text, read_manifest, write_manifest
 
 EXIT_OK, EXIT_INPUT, EXIT_UNSTABLE = 0, 2, 3
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -167,70 +173,30 @@ class Progress:
 # --------------------------------------------------------------------------
 
 class Run:
-    """State of one run (a Simulation plus its folder); see module docstring."""
+    """One run: a Simulation driven in chunks, its folder, checkpoints and failures (see module docstring)."""
+
+    #: wall-clock seconds one chunk of O.run should take (signals, progress and checkpoints are handled between chunks)
+    CHUNK_WALL = 1.0
 
     def __init__(self, cfg: Config, run_dir: Path, packing: Packing, log: logging.Logger, progress: bool):
-        from .simulation import Simulation
-
         self.cfg = cfg
         self.dir = run_dir
         self.pk = packing
         self.log = log
         self.progress_enabled = progress
-        self.Simulation = Simulation
         self.sim = None
-        self.series = {k: [] for k in SERIES_KEYS}
-        self.frame_index = 0
+        self.writer = None
         self.wall_stepping = 0.0
         self.manifest: dict = {}
         self.last_checkpoint_wall = time.perf_counter()
-        self.last_good = None
 
-    # ---- schedule (health checks every 20 steps; series, frames and fracture by simulated time)
-    def _schedule(self):
-        cfg = self.cfg
-        self.health_every = 20
-        # the domain a particle may not leave: the packing's box (down to the bed) plus a margin of half its
-        # size; without bed and water nothing stops a fall, so no floor
-        p = self.pk.positions
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        if cfg.bed.kind == "flat":
-            lo[2] = min(lo[2], cfg.bed.z)
-        elif cfg.bed.kind == "grid":
-            lo[2] = min(lo[2], float(np.min(self.pk.geometry.bed)))
-        margin = max(0.5 * float(np.max(hi - lo)), 10 * self.pk.diameter)
-        lo, hi = lo - margin, hi + margin
-        if cfg.bed.kind == "none" and not cfg.water.enabled:
-            lo[2] = -np.inf
-        self.bounds = (lo, hi)
-        st = self.series["time"]
-        self.last_series_time = float(st[-1]) if st else -np.inf
-
-    def check_settled(self):
-        """The seed's protocol: kinetic energy fell by run.settle_ratio before fracture is allowed."""
-        ratio = self.cfg.run.settle_ratio
-        ke = np.asarray(self.series["kinetic_energy"])
-        if ratio <= 0 or len(ke) < 2:
-            return
-        now = self.sim.kinetic_energy()
-        drop = float(ke.max()) / now if now > 0 else float("inf")
-        self.manifest["kinetic_energy_drop_at_fracture"] = drop
-        if drop < ratio:
-            from .simulation import UnstableError
-
-            raise UnstableError(
-                f"the scene did not settle: kinetic energy fell only {drop:.3g} x from its peak by "
-                f"fracture.after_time = {self.cfg.fracture.after_time} s (run.settle_ratio = {ratio:g})",
-                "give more damping (damping.pair_ratio, drag) or a longer fracture.after_time; set "
-                "run.settle_ratio = 0 to skip this check", kind="did not settle")
-
-    def next_frame_time(self) -> float:
-        """Nominal time of the next regular frame (frame k at k output_interval)."""
-        return self.frame_index * self.cfg.run.output_interval
-
-    def keep_last_good(self):
-        s = self.sim.state()
-        self.last_good = (self.sim.time, s["pos"].copy(), s["vel"].copy(), self.sim.broken.copy())
+    def attach(self, sim, writer) -> None:
+        """Connect the simulation's output to the run folder's writer."""
+        self.sim = sim
+        self.writer = writer
+        sim.output.sink = writer
+        sim.output.replan_soon()
+        sim.phase.pause_at_switch = True   # the runner re-plans its chunk when the step changes
 
     def _attrs(self) -> dict:
         cfg = self.cfg
@@ -245,66 +211,45 @@ class Run:
         return dict(position0=self.pk.positions, radius=np.full(N, self.pk.radius), mass=np.full(N, self.pk.mass),
                     fixed=self.sim.fixed.copy(), pairs=self.pk.bonds, length0=self.pk.length0)
 
-    # ---- outputs
-    def sample_series(self):
-        self.last_series_time = self.sim.time
-        s = self.sim.state()
-        v = s["vel"]
-        self.series["time"].append(self.sim.time)
-        self.series["step"].append(self.sim.iter)
-        self.series["kinetic_energy"].append(self.sim.kinetic_energy())
-        self.series["broken_bonds"].append(int(self.sim.broken.sum()))
-        self.series["max_speed"].append(float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v)))) if len(v) else 0.0)
-
-    def _series_arrays(self) -> dict:
-        out = {k: np.asarray(v) for k, v in self.series.items()}
-        out["dissipated_viscous"] = np.asarray([self.sim.dissipated["viscous"]])
-        return out
-
-    def frame_arrays(self) -> dict:
-        s = self.sim.state()
-        return dict(position=s["pos"].copy(), velocity=s["vel"].copy(), bond_strain=self.sim.bond_strain(),
-                    bond_broken=self.sim.broken.copy())
-
-    def write_frame(self, kind="regular", arrays=None, t=None):
-        self.writer.write_frame(self.frame_index, self.sim.time if t is None else t,
-                                arrays if arrays is not None else self.frame_arrays(), kind)
-        self.frame_index += 1
-        self.writer.publish(self._series_arrays(), self.sim.broken_time, self.manifest.get("status", "running"))
+    def log_engines(self) -> None:
+        self.log.info(f"engines ({self.sim.state.describe()}):")
+        for e in self.sim.engine_table():
+            every = f"every {e.period:>4} step(s)" if e.period else "by simulated time"
+            self.log.info(f"  {e.label:<14} {e.cls:<22} {every:<18} {e.what}")
 
     def update_manifest(self, **kw):
         self.manifest.update(kw)
         sim = self.sim
         if sim is not None:
             M = max(self.pk.n_bonds, 1)
+            b = sim.breakage
             self.manifest.update(n_steps=sim.iter, simulated_time=sim.time, wall_time_s=self.wall_stepping,
-                                 broken_bonds=int(sim.broken.sum()),
-                                 broken_percent=100.0 * float(sim.broken.sum()) / M,
-                                 max_overload=sim.max_overload, median_overload=sim.median_overload,
-                                 python_time_s=sim.timings["python"])
+                                 broken_bonds=int(b.broken.sum()), broken_percent=100.0 * float(b.broken.sum()) / M,
+                                 max_overload=b.max_overload, median_overload=b.median_overload)
+            if sim.phase.settle_dt is not None:
+                self.manifest["settle_dt"] = sim.phase.settle_dt
+            if sim.phase.fracture_start_step is not None:
+                self.manifest["fracture_start_step"] = sim.phase.fracture_start_step
+            if sim.phase.kinetic_energy_drop is not None:
+                self.manifest["kinetic_energy_drop_at_fracture"] = sim.phase.kinetic_energy_drop
         write_manifest(self.dir, self.manifest)
 
     # ---- checkpoints
     def write_checkpoint(self, reason: str):
+        from . import checkpoint
+
         sim = self.sim
         t0 = time.perf_counter()
         name = f"checkpoint_{sim.iter:09d}"
         tmp = self.dir / f".{name}.tmp"
         shutil.rmtree(tmp, ignore_errors=True)
         tmp.mkdir()
-        sim.O.save(str(tmp / "scene.yade"))
-        np.savez(tmp / "python.npz", broken=sim.broken, broken_time=sim.broken_time, submerged=sim.submerged,
-                 touching=sim.touching,
-                 drag_coef=sim.drag_coef, perm_force=sim.perm_force, loads=sim.loads,
-                 fracture_on=np.array(sim.fracture_on), dissipated_viscous=np.array(sim.dissipated["viscous"]),
-                 max_overload=np.array(sim.max_overload), median_overload=np.array(sim.median_overload),
-                 frame_index=np.array(self.frame_index), wall_stepping=np.array(self.wall_stepping),
-                 **{f"series_{k}": np.asarray(v) for k, v in self.series.items()})
+        checkpoint.save(sim, tmp, dict(wall_stepping=self.wall_stepping))
         final = self.dir / name
         shutil.rmtree(final, ignore_errors=True)
         os.rename(tmp, final)
         atomic_write_text(self.dir / "checkpoint.json", json.dumps(
-            dict(latest=name, iter=sim.iter, time=sim.time, frame_index=self.frame_index, reason=reason)))
+            dict(latest=name, iter=sim.iter, time=sim.time, frame_index=sim.output.frame_index, reason=reason)))
         for old in self.dir.glob("checkpoint_*"):
             if old.name != name:
                 shutil.rmtree(old, ignore_errors=True)
@@ -314,87 +259,51 @@ class Run:
         self.log.info(f"checkpoint at t = {sim.time:.4g} s (step {sim.iter}, {reason}) in "
                       f"{time.perf_counter() - t0:.2f} s")
 
-    def restore_python_state(self, npz):
-        sim = self.sim
-        sim.broken[:] = npz["broken"]
-        sim.broken_time[:] = npz["broken_time"]
-        sim.touching[:] = npz["touching"]
-        sim.submerged[:] = npz["submerged"]
-        sim.drag_coef[:] = npz["drag_coef"]
-        sim.rekey_drag_engines()
-        sim.loads[:] = npz["loads"]
-        sim.fracture_on = bool(npz["fracture_on"])
-        sim.dissipated["viscous"] = float(npz["dissipated_viscous"])
-        for key in ("max_overload", "median_overload"):  # absent in checkpoints of earlier versions
-            if key in npz:
-                setattr(sim, key, float(npz[key]))
-        sim._laplacian = None
-        self.frame_index = int(npz["frame_index"])
-        self.wall_stepping = float(npz["wall_stepping"])
-        for k in SERIES_KEYS:
-            self.series[k] = list(npz[f"series_{k}"])
-        sim.restore_perm_forces(npz["perm_force"])
-
     # ---- time loop
+    def _chunk(self, T: float, rate: float) -> int:
+        """Steps of the next chunk: to the end of the run, at most about CHUNK_WALL seconds of stepping."""
+        sim = self.sim
+        to_end = int(math.floor((T - 0.5 * sim.dt - sim.time) / sim.dt)) + 1
+        cap = max(1, int(rate * self.CHUNK_WALL)) if rate > 0 else 20
+        return max(1, min(to_end, cap))
+
     def loop(self) -> int:
+        from .simulation import UnstableError
+
         sim, cfg, log = self.sim, self.cfg, self.log
-        self._schedule()
         prog = Progress(cfg.run.duration, self.progress_enabled)
-        frac_enabled = cfg.fracture.enabled
         interval = cfg.run.checkpoint_interval
         t_loop = time.perf_counter()
         it0 = sim.iter
-        status = "completed"
-        code = EXIT_OK
+        status, code = "completed", EXIT_OK
         T = cfg.run.duration
-        si = cfg.series_interval
-        sim.set_settling(not sim.fracture_on)
-        if not sim.fracture_on:  # the step of the settling phase (settle.mode = "fast": its own)
-            self.manifest["settle_dt"] = sim.dt
+        rate = 0.0
         with _Signals() as sig:
             try:
                 while sim.time < T - 0.5 * sim.dt:
-                    if frac_enabled and not sim.fracture_on and sim.time >= cfg.fracture.after_time - 0.5 * sim.dt:
-                        self.check_settled()
-                        sim.set_settling(False)
-                        sim.enable_fracture()
-                        self.manifest["fracture_start_step"] = sim.iter
+                    n = self._chunk(T, rate)
                     t_step = time.perf_counter()
-                    sim.advance()
-                    it = sim.iter
-                    self.wall_stepping += time.perf_counter() - t_step
-                    end = sim.time >= T - 0.5 * sim.dt
-                    if it % self.health_every == 0:
-                        sim.health_check(*self.bounds)
-                        self.keep_last_good()
-                    sampled = False
-                    if sim.time + sim.dt > self.last_series_time + si + 1e-12 * si or end:
-                        self.sample_series()
-                        sampled = True
-                    if sim.time >= self.next_frame_time() - 0.5 * sim.dt or end:
-                        sim.reconcile_bonds()
-                        sim.health_check(*self.bounds)
-                        self.keep_last_good()
-                        if not sampled:
-                            self.sample_series()
-                        self.write_frame()
-                        rate = (it - it0) / max(time.perf_counter() - t_loop, 1e-9)
-                        prog.update(sim.time, it, int(sim.broken.sum()), rate,
-                                    "fracture" if sim.fracture_on else "settling", sim.dt)
-                        self.update_manifest()
+                    i_step = sim.iter
+                    sim.advance(n, stop=lambda: sig.received is not None)
+                    dt_wall = time.perf_counter() - t_step
+                    self.wall_stepping += dt_wall
+                    if sim.iter > i_step and dt_wall > 0:
+                        rate = (sim.iter - i_step) / dt_wall
+                    prog.update(sim.time, sim.iter, int(sim.broken.sum()),
+                                (sim.iter - it0) / max(time.perf_counter() - t_loop, 1e-9),
+                                "settling" if sim.phase.settling else "fracture", sim.dt)
+                    self.update_manifest()
                     if sig.received is not None:
                         break
                     if interval > 0 and time.perf_counter() - self.last_checkpoint_wall > interval:
                         self.write_checkpoint("interval")
-            except self._unstable_type() as exc:
+                if sig.received is None:
+                    sim.output.finish()
+            except UnstableError as exc:
                 status, code = "failed", EXIT_UNSTABLE
                 log.error(f"{exc.kind}: {exc.reason}")
                 log.error(f"hint: {exc.hint}")
-                if self.last_good is not None:
-                    t_good, pos, vel, broken = self.last_good
-                    arrays = dict(position=pos, velocity=vel,
-                                  bond_strain=ph.bond_strain(pos, self.pk.bonds, self.pk.length0), bond_broken=broken)
-                    self.write_frame(kind="last_good", arrays=arrays, t=t_good)
+                sim.output.write_last_good()
                 self.manifest["failure"] = dict(kind=exc.kind, reason=exc.reason, hint=exc.hint, step=sim.iter,
                                                 time=sim.time)
             finally:
@@ -406,22 +315,17 @@ class Run:
                 self.write_checkpoint(signame)
                 self.update_manifest(status="interrupted", completed=False)
                 (self.dir / ".pid").unlink(missing_ok=True)
-                self.writer.publish(self._series_arrays(), sim.broken_time, "interrupted")
+                self.writer.publish(sim.output.series_arrays(), sim.broken_time, "interrupted")
                 return 128 + int(sig.received)
         self.finish(status)
         return code
-
-    def _unstable_type(self):
-        from .simulation import UnstableError
-
-        return UnstableError
 
     def finish(self, status: str):
         sim = self.sim
         completed = status == "completed"
         (self.dir / ".pid").unlink(missing_ok=True)
         self.update_manifest(status=status, completed=False)
-        self.writer.finalize(self._series_arrays(), sim.broken_time, status, completed)
+        self.writer.finalize(sim.output.series_arrays(), sim.broken_time, status, completed)
         if completed:
             for old in self.dir.glob("checkpoint_*"):
                 shutil.rmtree(old, ignore_errors=True)
@@ -430,12 +334,23 @@ class Run:
             except FileNotFoundError:
                 pass
         self.update_manifest(status=status, completed=completed,
-                             finished=datetime.now(timezone.utc).isoformat(timespec="seconds"))
+                             finished=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                             engine_timings=self.engine_timings())
         M = max(self.pk.n_bonds, 1)
         self.log.info(f"{status}: t = {sim.time:.4g} s, {sim.iter} steps, dt = {sim.dt:.4g} s, stepping wall time "
                       f"{self.wall_stepping:.1f} s ({1e6 * self.wall_stepping / max(sim.iter, 1) / max(self.pk.n_particles, 1):.2f}"
                       f" us per particle-step), broken bonds {int(sim.broken.sum())} "
                       f"({100.0 * sim.broken.sum() / M:.3f} %)")
+
+    def engine_timings(self) -> dict:
+        """Seconds spent in each labelled engine (YADE's timing stats; empty when timing is off)."""
+        if not self.sim.O.timingEnabled:
+            return {}
+        out = {}
+        for e in self.sim.O.engines:
+            lab = e.label if not e.label.startswith("drag_0") else "drag_levels"
+            out[lab] = out.get(lab, 0.0) + e.execTime * 1e-9
+        return out
 
 
 # --------------------------------------------------------------------------
@@ -476,17 +391,21 @@ def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, 
     log.info(f"packing: {packing.n_particles} particles, {packing.n_bonds} bonds "
              f"({packing.timings['total']:.2f} s), lattice {packing.lattice}, d = {packing.diameter} m")
     np.random.seed(cfg.run.seed)
-    run.sim = run.Simulation(cfg, packing, log=log.info)
-    sim = run.sim
-    run.manifest.update(dt=sim.dt, versions=versions(), setup_time_s=time.perf_counter() - t0, status="running",
-                        dt_ratio_to_critical=sim.dt / sim.dt_critical)
-    run.writer = RunWriter(out, run._attrs(), run._static())
-    run.sample_series()
-    run.keep_last_good()
-    run.write_frame()
+    from .simulation import Simulation
+
+    sim = Simulation(cfg, packing, log=log.info)
+    sim.O.timingEnabled = True
+    run.manifest.update(dt=sim.dt_run, versions=versions(), setup_time_s=time.perf_counter() - t0, status="running",
+                        dt_ratio_to_critical=sim.dt_run / sim.dt_critical, state_layer=sim.state.write_path)
+    run.sim = sim
+    run.attach(sim, RunWriter(out, run._attrs(), run._static()))
+    run.log_engines()
+    sim.output.sample()
+    sim.health.keep()
+    sim.output.write(sim.output.arrays(), sim.time)
     run.update_manifest()
     log.info(f"running {cfg.run.duration} s of simulated time (fracture after {cfg.fracture.after_time} s), "
-             f"dt = {sim.dt:.4g} s, damping {cfg.damping.mode}")
+             f"dt = {sim.dt_run:.4g} s, damping {cfg.damping.mode}")
     return run.loop()
 
 
@@ -516,18 +435,24 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
     log = _logger(run_dir, quiet)
     run = Run(cfg, run_dir, packing, log, progress)
     run.manifest = read_manifest(run_dir)
-    from .simulation import Simulation
+    from . import checkpoint
 
-    ck = run_dir / meta["latest"]
-    run.sim = Simulation.from_checkpoint(cfg, packing, ck / "scene.yade", log=log.info)
-    with np.load(ck / "python.npz") as npz:
-        run.restore_python_state(npz)
-    run.writer = RunWriter(run_dir, run._attrs(), None)
-    run.writer.frames = [(i, t) for i, t in _existing_frames(run_dir) if i < run.frame_index]
-    run.manifest.setdefault("resumed", []).append(dict(iter=run.sim.iter, time=run.sim.time,
+    try:
+        sim, run_state = checkpoint.load(cfg, packing, run_dir / meta["latest"], log=log.info)
+    except checkpoint.CheckpointError as exc:
+        (run_dir / ".pid").unlink(missing_ok=True)
+        raise RunError(str(exc)) from None
+    sim.O.timingEnabled = True
+    run.wall_stepping = float(run_state.get("wall_stepping", 0.0))
+    run.sim = sim
+    writer = RunWriter(run_dir, run._attrs(), None)
+    writer.frames = [(i, t) for i, t in _existing_frames(run_dir) if i < sim.output.frame_index]
+    run.attach(sim, writer)
+    run.log_engines()
+    run.manifest.setdefault("resumed", []).append(dict(iter=sim.iter, time=sim.time,
                                                        at=datetime.now(timezone.utc).isoformat(timespec="seconds")))
     run.update_manifest(status="running", completed=False)
-    log.info(f"resumed from {meta['latest']} at t = {run.sim.time:.4g} s (step {run.sim.iter})")
+    log.info(f"resumed from {meta['latest']} at t = {sim.time:.4g} s (step {sim.iter})")
     return run.loop()
 
 

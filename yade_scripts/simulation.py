@@ -1,28 +1,43 @@
-"""The HiDEM model on YADE: scene builder, engines and the Python-side physics.
+"""The HiDEM model as a YADE scene: labelled engines that advance the whole model.
 
-One :class:`Simulation` per process (YADE has one scene per process). It
-turns a validated :class:`~glacier_setup.config.Config` and a
-:class:`~glacier_setup.packing.Packing` into a YADE scene:
+One :class:`Simulation` per process (YADE has one scene per process). It turns
+a validated :class:`~glacier_setup.config.Config` and a
+:class:`~glacier_setup.packing.Packing` into a YADE scene whose ``O.engines``
+hold every term of the model (:mod:`yade_scripts.terms`), so that
+``O.step()``, ``O.run()``, YADE's GUI, a ``yade -x`` script or a yade-batch
+job on the scene all advance the same model:
 
-* spheres of diameter d with mass rho d^3/sqrt 2 (YADE density scaled so),
-* beam bonds: CohFrictPhys with the moment law (stretch, shear, bending,
-  torsion), stiffness from :func:`glacier_setup.physics.beam_stiffness`;
-  created at step 0 for the touching neighbours found by ``glacier_setup``,
-* Hertz-Mindlin contacts for every touching pair without an intact bond
-  (new contacts, broken bonds) and with the bed (a wall or facets),
-* gravity (NewtonIntegrator), buoyancy (permanent forces, smoothed over one
-  layer), zoned linear drag (LinearDragEngine levels re-binned every
-  ``drag.update_interval`` steps),
-* inter-particle damping C' (``damping.mode``): ``viscous`` is the seed's
-  pair damping applied as an explicit velocity update after every step
-  (vectorised, momentum-conserving, sub-stepped when needed for stability);
-  ``newton`` is YADE's non-viscous damping; ``contact`` leaves only the
-  Mindlin contact damping,
-* the breakage rule eps + w |theta_i - theta_j| >= eps_c: the pure-tension
-  part by YADE itself every step (normalAdhesion = kn eps_c L0, fragile), the
-  combined rule every ``fracture.check_interval`` steps from the bulk state.
+==================  ======================  ============================================================
+label               YADE class              term
+==================  ======================  ============================================================
+pair_damping        PyRunner                seed eq. S1 pair damping (here with ``damping.scheme =
+                                            "velocity_update"``; with ``"force"`` it sits before
+                                            NewtonIntegrator)
+buoyancy            PyRunner                submerged fractions -> permanent buoyancy forces
+drag_zones          PyRunner                particles -> drag levels
+damped_pairs        PyRunner                broken pairs that still touch (damped)
+breakage            PyRunner                the combined rule eps + w |dtheta| >= eps_c (seed eq. S2)
+health              PyRunner                NaN / runaway speed / leaving the domain
+output              PyRunner                kinetic-energy series and frames
+phase               PyRunner                settle -> fracture at fracture.after_time
+force_reset         ForceResetter
+collider            InsertionSortCollider
+contacts            InteractionLoop         beams (CohFrictPhys, moment law) and Hertz-Mindlin
+drag_###            LinearDragEngine        one per drag level present
+newton              NewtonIntegrator        leapfrog, gravity, non-viscous damping when asked for
+==================  ======================  ============================================================
 
-YADE is imported only here (and in the modules that drive it).
+The PyRunners of the first block run at the start of a step and see the state
+after the previous one: positions x_n, half-step velocities v_(n-1/2), time
+t_n = ``O.time``, ``O.iter`` = n completed steps. They share one bulk read of
+that state (:mod:`yade_scripts.state`). Their commands call
+:func:`engine_call`, which finds the term in the running Simulation; after
+``O.load`` the checkpoint module (:mod:`yade_scripts.checkpoint`) rebuilds the
+Simulation around the loaded scene and restores the terms' Python state.
+
+:class:`ModelPlan` holds everything that needs no YADE (stiffness, masses,
+critical step, the terms and their engine descriptions), so ``hidem check
+--engines`` can print the engine list without building a scene.
 """
 from __future__ import annotations
 
@@ -35,15 +50,21 @@ from glacier_setup import physics as ph
 from glacier_setup.config import Config
 from glacier_setup.packing import Packing
 
+from .terms.base import EngineInfo
+from .terms.breakage import Breakage
+from .terms.buoyancy import Buoyancy
+from .terms.contacts import Contacts
+from .terms.damping import PairDamping
+from .terms.drag import Drag
+from .terms.health import Health
+from .terms.output import Output
+from .terms.phase import Phase
 from .yadeenv import load_yade
 
-BIG = 1e30          # Pa, "unbreakable" cohesion before the fracture time
-DETECT = 1.01       # interaction detection factor at step 0 (bonds within 1.01 d; glacier_setup uses the same)
+#: advance() steps with O.step() up to this many steps and with YADE's own loop (O.run) beyond
+RUN_THRESHOLD = 200
 
-
-def _dof_mask(dofs: str) -> np.ndarray:
-    """(6,) array: 0 for the blocked degrees of freedom named in ``dofs`` ('xyzXYZ'), 1 elsewhere."""
-    return np.array([0.0 if c in dofs else 1.0 for c in "xyzXYZ"])
+_CURRENT = None   # the Simulation whose engines are in O.engines
 
 
 class UnstableError(RuntimeError):
@@ -57,40 +78,48 @@ class UnstableError(RuntimeError):
         super().__init__(f"{kind}: {reason}; {hint}")
 
 
-class Simulation:
-    """A YADE scene for one configuration (see module docstring).
+def engine_call(label: str) -> None:
+    """What every model PyRunner runs: the work of the term registered under ``label``.
+
+    A failure is kept on the Simulation (``failure``) and re-raised, which stops
+    YADE's loop; :meth:`Simulation.advance` turns YADE's RuntimeError back into
+    the original exception.
+    """
+    sim = _CURRENT
+    if sim is None:
+        raise RuntimeError(f"engine {label!r} belongs to a HiDEM model that is not loaded in this process: open the "
+                           "scene with yade_scripts.checkpoint.open_checkpoint(DIR) (a run folder) instead of O.load")
+    try:
+        sim.handlers[label]()
+    except BaseException as exc:
+        sim.failure = exc
+        raise
+
+
+def _dof_mask(dofs: str) -> np.ndarray:
+    """(6,) array: 0 for the blocked degrees of freedom named in ``dofs`` ('xyzXYZ'), 1 elsewhere."""
+    return np.array([0.0 if c in dofs else 1.0 for c in "xyzXYZ"])
+
+
+class ModelPlan:
+    """Everything about the model that needs no YADE: numbers, boundary sets, the terms.
 
     Parameters
     ----------
     cfg : Config
     packing : Packing
     periodic_cell : (3,) array, optional
-        Make the scene a periodic cell of this size (m) (validation of bulk
-        elastic constants; bonds across the faces come from the packing).
-    dt : float, optional
-        Override the time step (s); default from ``cfg.run.dt``.
-    track_energy : bool
-        Switch on YADE's energy tracking and the Python dissipation counters.
-    log : callable, optional
-        ``log(message)`` for progress messages.
+        Size (m) of a periodic cell (validation of bulk elastic constants).
     """
 
-    def __init__(self, cfg: Config, packing: Packing, dt: float | None = None, track_energy: bool = False,
-                 log=None, periodic_cell=None, _scene_file=None):
+    def __init__(self, cfg: Config, packing: Packing, periodic_cell=None, log=None, dt: float | None = None):
         self.cfg = cfg
         self.pk = packing
         self.periodic_cell = None if periodic_cell is None else np.asarray(periodic_cell, dtype=float)
         self.log = log or (lambda msg: None)
-        t0 = time.perf_counter()
-        self.yade = load_yade(cfg.run.threads)
-        from yade import O, utils, wrapper as w  # noqa: N812
-        from yade.minieigenHP import Vector3
-
-        self.O, self.utils, self.w, self.Vector3 = O, utils, w, Vector3
         d = packing.diameter
         self.R = 0.5 * d
         self.N = packing.n_particles
-        self.ids = list(range(self.N))
         self.mass = packing.mass
         self.inertia = ph.sphere_inertia(self.mass, d)
         self.stiff = ph.beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, packing.lattice)
@@ -106,76 +135,121 @@ class Simulation:
         self.dof_free = np.ones((self.N, 6))
         self.dof_free[upstream] *= _dof_mask(cfg.boundary.upstream_dofs)
         self.dof_free[lateral_fixed] = 0.0
-        self.immobile = np.all(self.dof_free[:, :3] == 0.0, axis=1)  # no translation at all: no drag needed
         if cfg.boundary.lateral == "slip":
             self.dof_free[self.margin] *= _dof_mask("yXZ")
-        self.drag_profile = ph.DragProfile(
-            air=cfg.drag.air * d * d, water=cfg.drag.water * d * d, sea_level=cfg.water.sea_level,
-            waterline_width=cfg.drag.waterline_width * d, bed_zone=cfg.drag.bed_zone * d,
-            bed_transition=cfg.drag.bed_transition * d, water_enabled=cfg.water.enabled,
-            has_bed=cfg.bed.kind != "none")
-        self.drag_engines: dict[float, object] = {}
-        # ---- Python-side state
-        M = packing.n_bonds
-        self.bonds = packing.bonds
-        self.length0 = packing.length0
-        self.broken = np.zeros(M, dtype=bool)
-        self.broken_time = np.full(M, np.nan)
-        self.fracture_on = False
-        self.fast_settling = False
-        self._below_at_last_check = None
-        self.median_overload = 0.0  # largest median overload of >= 5 bonds broken at one check
-        self.max_overload = 0.0   # largest (eps + w theta) / eps_c of a bond broken by the combined rule
-        self.loads = np.zeros((self.N, 3))
-        self.perm_force = np.zeros((self.N, 3))
-        self.submerged = np.zeros(self.N)
-        self.drag_coef = np.full(self.N, np.nan)
-        self.touching = np.zeros(M, dtype=bool)   # broken bonds whose particles touch (pair damping)
-        self.dissipated = dict(viscous=0.0)
-        self._state = None
-        self._state_iter = -1
-        self._states = None   # cached YADE State objects of the particles (for writing velocities)
-        self.c_pair = ph.pair_damping_coefficient(cfg.damping.pair_ratio, self.stiff.kn, self.mass)
-        self.c_rot = ph.pair_rotational_damping(cfg.damping.pair_ratio, self.stiff.kr, self.inertia)
-        self._laplacian = None
-        self.timings = dict(build=0.0, python=0.0)
-        if _scene_file is None:
-            O.reset()
-            self._build_scene(dt, track_energy)
-        else:
-            self._load_scene(str(_scene_file))
+        # the terms, in the order their engines run at the start of a step
+        self.contacts = Contacts(self)
+        self.damping = PairDamping(self)
+        self.buoyancy = Buoyancy(self)
+        self.drag = Drag(self)
+        self.drag.immobile = np.all(self.dof_free[:, :3] == 0.0, axis=1)  # no translation at all: no drag
+        self.breakage = Breakage(self)
+        self.health = Health(self)
+        self.output = Output(self)
+        self.phase = Phase(self)
+        self.terms = [self.contacts, self.damping, self.buoyancy, self.drag, self.breakage, self.health,
+                      self.output, self.phase]
+        self.dt_run = self.choose_dt(dt)
+        self.damping.resolve_period(self.dt_run / self.dt_critical)
 
+    def choose_dt(self, dt_override: float | None = None) -> float:
+        """The run's time step (s): dt_override, run.dt, or run.dt_safety x critical within the drag limit."""
+        cfg = self.cfg
+        if dt_override is not None:
+            return float(dt_override)
+        if cfg.run.dt == "auto":
+            dt = cfg.run.dt_safety * self.dt_critical
+            dt_drag = ph.drag_time_step_limit(self.mass, self.drag.max_coefficient())
+            if dt > dt_drag:
+                self.log(f"time step limited by the drag (C dt/m <= 1): {dt:.4g} -> {dt_drag:.4g} s")
+                dt = dt_drag
+            return dt
+        return float(cfg.run.dt)
+
+    def engine_plan(self) -> list[EngineInfo]:
+        """The labelled engines of the scene in ``O.engines`` order (what ``hidem check --engines`` prints)."""
+        info = {i.label: i for t in self.terms for i in t.info()}
+        newton = EngineInfo("newton", "NewtonIntegrator", 1,
+                            f"leapfrog integration, gravity {self.cfg.gravity.g} m/s^2, non-viscous damping when "
+                            "fast-settling or damping.mode = \"newton\"")
+        rows = [info[lab] for lab in self._start_labels()] + self.contacts.info()
+        rows += [info[lab] for lab in self._mid_labels()]
+        rows += [i for i in self.drag.info() if i.cls == "LinearDragEngine"]
+        return rows + [newton]
+
+    # ---- engine order
+    def _damping_in_start(self) -> bool:
+        return self.cfg.damping.scheme == "velocity_update"
+
+    def _start_labels(self) -> list[str]:
+        first = ["pair_damping"] if self._damping_in_start() else []
+        return first + ["buoyancy", "drag_zones", "damped_pairs", "breakage", "health", "output", "phase"]
+
+    def _mid_labels(self) -> list[str]:
+        return [] if self._damping_in_start() else ["pair_damping"]
+
+    def _blocks(self):
+        by = {lab: t for t in self.terms for lab in t.labels}
+        start = list(dict.fromkeys(by[lab] for lab in self._start_labels()))
+        mid = list(dict.fromkeys(by[lab] for lab in self._mid_labels()))
+        return start, mid
+
+
+class Simulation(ModelPlan):
+    """A YADE scene for one configuration (see the module docstring).
+
+    Parameters
+    ----------
+    cfg : Config
+    packing : Packing
+    dt : float, optional
+        Override the time step (s); default from ``cfg.run.dt``.
+    track_energy : bool
+        Switch on YADE's energy tracking (``O.trackEnergy``).
+    log : callable, optional
+        ``log(message)`` for one-line messages.
+    periodic_cell : (3,) array, optional
+        Make the scene a periodic cell of this size (m); bonds across the faces come from the packing.
+    scene_file : path, optional
+        Load this ``O.save`` file instead of building (:mod:`yade_scripts.checkpoint` restores the rest).
+    """
+
+    def __init__(self, cfg: Config, packing: Packing, dt: float | None = None, track_energy: bool = False,
+                 log=None, periodic_cell=None, scene_file=None):
+        global _CURRENT
+        super().__init__(cfg, packing, periodic_cell, log, dt)
+        t0 = time.perf_counter()
+        self.yade = load_yade(cfg.run.threads)
+        from yade import O, utils, wrapper as w  # noqa: N812
+        from yade.minieigenHP import Vector3
+
+        self.O, self.utils, self.w, self.Vector3 = O, utils, w, Vector3
+        self.failure = None
+        self.pause_requested = False
+        self.timings = dict(build=0.0)
+        if scene_file is None:
+            O.reset()
+            self._build(track_energy)
+        else:
+            O.load(str(scene_file))
+            self._attach()
         self.timings["build"] = time.perf_counter() - t0
-        if _scene_file is None:
-            self.log(f"scene: {self.N} particles, {M} bonds, dt = {self.dt:.4g} s "
+        _CURRENT = self
+        if scene_file is None:
+            self._bond()
+            self.log(f"scene: {self.N} particles, {packing.n_bonds} bonds, dt = {self.dt:.4g} s "
                      f"(critical {self.dt_critical:.4g} s), built in {self.timings['build']:.2f} s")
 
-    @classmethod
-    def from_checkpoint(cls, cfg: Config, packing: Packing, scene_file, log=None) -> "Simulation":
-        """Re-open a scene saved by O.save (the caller restores the Python-side state)."""
-        return cls(cfg, packing, log=log, _scene_file=scene_file)
-
-    def _build_scene(self, dt, track_energy):
-        cfg, O, utils, w, st, R = self.cfg, self.O, self.utils, self.w, self.stiff, self.R
-        # ---- materials
-        rho_sphere = self.mass / (4.0 / 3.0 * math.pi * R ** 3)
-        self.ice_mat = w.CohFrictMat(
-            young=st.kn / R, poisson=st.ks / st.kn, density=rho_sphere,
-            frictionAngle=math.radians(cfg.contact.friction_angle),
-            normalCohesion=BIG, shearCohesion=BIG, momentRotationLaw=True, fragile=True, isCohesive=True,
-            alphaKr=st.kr / (R * R * st.ks), alphaKtw=st.ktw / (R * R * st.ks), etaRoll=-1.0, etaTwist=-1.0)
-        O.materials.append(self.ice_mat)
-        self.bed_mat = w.FrictMat(young=cfg.contact.bed_young, poisson=0.25,
-                                  frictionAngle=math.radians(cfg.contact.friction_angle), density=2700.0)
-        O.materials.append(self.bed_mat)
-
-        # ---- bodies: particles first (ids 0..N-1), then the bed
+    # ------------------------------------------------------------------ build
+    def _build(self, track_energy) -> None:
+        cfg, O, utils, R = self.cfg, self.O, self.utils, self.R
+        self.contacts.build()
         if self.periodic_cell is not None:
             if cfg.bed.kind != "none":
                 raise ValueError("a periodic cell needs bed.kind = \"none\"")
             O.periodic = True
             O.cell.setBox(*map(float, self.periodic_cell))
-        O.bodies.append([utils.sphere((float(x), float(y), float(z)), R, material=self.ice_mat)
+        O.bodies.append([utils.sphere((float(x), float(y), float(z)), R, material=self.contacts.ice_mat)
                          for x, y, z in self.pk.positions])
         for mask, dofs in self.blocked.values():
             for i in np.flatnonzero(mask):
@@ -184,91 +258,55 @@ class Simulation:
             for i in np.flatnonzero(self.margin):
                 O.bodies[int(i)].state.blockedDOFs = "yXZ"
         self.bed_ids = self._build_bed()
-
-        # ---- engines
-        self.bo1 = w.Bo1_Sphere_Aabb(aabbEnlargeFactor=DETECT)
-        self.ig2 = w.Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=DETECT)
-        ip2_coh = w.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)
-        self.ip2_mindlin = w.Ip2_FrictMat_FrictMat_MindlinPhys(en=cfg.contact.restitution, es=cfg.contact.restitution)
-        self.law_coh = w.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(always_use_moment_law=True)
-        self.law_mindlin = w.Law2_ScGeom_MindlinPhys_Mindlin()
-        self.iloop = w.InteractionLoop(
-            [self.ig2, w.Ig2_Wall_Sphere_ScGeom(), w.Ig2_Facet_Sphere_ScGeom()],
-            [ip2_coh, self.ip2_mindlin], [self.law_coh, self.law_mindlin])
-        newton_damping = cfg.damping.newton if cfg.damping.mode == "newton" else 0.0
-        self.newton = w.NewtonIntegrator(damping=newton_damping, gravity=(0.0, 0.0, -cfg.gravity.g))
-        self.collider = w.InsertionSortCollider([self.bo1, w.Bo1_Wall_Aabb(), w.Bo1_Facet_Aabb()])
-        self.base_engines = [w.ForceResetter(), self.collider, self.iloop]
-        self._set_engines()
+        self.state = self._state_layer()
+        self.newton = self.w.NewtonIntegrator(damping=0.0, gravity=(0.0, 0.0, -cfg.gravity.g), label="newton")
+        for t in self.terms[1:]:
+            t.build()
+        self.handlers = {lab: t.handler(lab) for t in self.terms for lab in t.labels}
         if track_energy:
             O.trackEnergy = True
-
-        # ---- time step
-        self.dt = self.dt_run = self._choose_dt(dt)
+        self.dt = self.dt_run
         O.dt = self.dt
+        self.newton.damping = cfg.damping.newton if cfg.damping.mode == "newton" else 0.0
+        # buoyancy and drag from the initial positions (the drag levels exist before the first step)
+        self.buoyancy.run(force=True)
+        self.drag.run(force=True)
+        self.assemble()
 
-        # ---- buoyancy and drag from the initial positions, then step 0 creates the bonds
-        self.update_zones(force=True)
-        O.step()
-        self.n_yade_bonds = self.count_bonds()
-        if self.n_yade_bonds != self.pk.n_bonds:
-            raise RuntimeError(f"YADE created {self.n_yade_bonds} bonds, glacier_setup found {self.pk.n_bonds}")
-        self.iloop.physDispatcher.functors = [self.ip2_mindlin]
-        self.ig2.interactionDetectionFactor = 1.0
-        self.bo1.aabbEnlargeFactor = 1.0
-        self.ice_mat.young = cfg.contact.young
-        self.ice_mat.poisson = cfg.contact.poisson
+    def _bond(self) -> None:
+        """Step 0 creates the bonds; then contacts turn Hertz-Mindlin and the first phase begins."""
+        self.O.step()
+        self.state.invalidate()
+        n = self.count_bonds()
+        if n != self.pk.n_bonds:
+            raise RuntimeError(f"YADE created {n} bonds, glacier_setup found {self.pk.n_bonds}")
+        self.n_yade_bonds = n
+        self.contacts.after_bonding()
+        self.phase.begin()
 
-    def _load_scene(self, path: str):
-        O, w = self.O, self.w
-        O.load(path)
-        eng = list(O.engines)
-        self.collider = eng[1]
-        self.iloop = eng[2]
-        self.newton = eng[-1]
-        self.base_engines = eng[:3]
-        self.bo1 = self.collider.boundDispatcher.functors[0]
-        self.ig2 = self.iloop.geomDispatcher.functors[0]
-        self.ip2_mindlin = self.iloop.physDispatcher.functors[0]
-        self.law_coh, self.law_mindlin = self.iloop.lawDispatcher.functors[:2]
-        self.ice_mat, self.bed_mat = O.materials[0], O.materials[1]
-        for e in eng[3:-1]:
-            if isinstance(e, w.LinearDragEngine):
-                self.drag_engines[float(e.nu * 6.0 * math.pi * self.R)] = e
-        self.dt = float(O.dt)
-        self.dt_run = self._choose_dt(None)
-        self.bed_ids = list(range(self.N, len(O.bodies)))
+    def _attach(self) -> None:
+        """After O.load: find every term's engines by label (their Python state comes from the checkpoint)."""
+        by_label = {e.label: e for e in self.O.engines if e.label}
+        for t in self.terms:
+            t.relink(by_label)
+        self.newton = by_label["newton"]
+        self.bed_ids = list(range(self.N, len(self.O.bodies)))
+        self.state = self._state_layer()
+        self.handlers = {lab: t.handler(lab) for t in self.terms for lab in t.labels}
+        self.dt = float(self.O.dt)
 
-    def rekey_drag_engines(self) -> None:
-        """After O.load: key the drag engines by the exact coefficients in ``drag_coef``.
+    def _state_layer(self):
+        from .state import StateLayer
 
-        The key recovered from an engine's nu (C = 6 pi nu R) can differ from
-        the original coefficient in the last bit; this maps it back so that
-        re-binning reuses the same engines exactly as the uninterrupted run.
-        """
-        exact = np.unique(self.drag_coef[np.isfinite(self.drag_coef)])
-        rekeyed = {}
-        for v, eng in self.drag_engines.items():
-            k = int(np.argmin(np.abs(exact - v))) if len(exact) else -1
-            key = float(exact[k]) if k >= 0 and abs(exact[k] - v) <= 1e-12 * max(abs(v), 1.0) else v
-            rekeyed[key] = eng
-        self.drag_engines = rekeyed
+        return StateLayer(self.O, self.w, self.N, self.log)
 
-    def restore_perm_forces(self, perm_force: np.ndarray) -> None:
-        """Re-apply permanent forces (buoyancy and loads) after O.load, which does not keep them."""
-        V = self.Vector3
-        for i in np.flatnonzero(np.any(perm_force != 0, axis=1)):
-            f = perm_force[i]
-            self.O.forces.setPermF(int(i), V(float(f[0]), float(f[1]), float(f[2])))
-        self.perm_force = perm_force.copy()
-
-    # ------------------------------------------------------------------ build
     def _build_bed(self) -> list[int]:
         cfg, O, utils = self.cfg, self.O, self.utils
+        bed_mat = self.contacts.bed_mat
         if cfg.bed.kind == "none":
             return []
         if cfg.bed.kind == "flat":
-            return [O.bodies.append(utils.wall(cfg.bed.z, axis=2, material=self.bed_mat))]
+            return [O.bodies.append(utils.wall(cfg.bed.z, axis=2, material=bed_mat))]
         g = self.pk.geometry
         # facets on a grid about one particle diameter fine (the bed seen by the particles)
         d = self.pk.diameter
@@ -288,34 +326,139 @@ class Simulation:
                 b = (X[j, i + 1], Y[j, i + 1], Z[j, i + 1])
                 c = (X[j + 1, i + 1], Y[j + 1, i + 1], Z[j + 1, i + 1])
                 e = (X[j + 1, i], Y[j + 1, i], Z[j + 1, i])
-                facets.append(utils.facet([a, b, c], material=self.bed_mat, fixed=True))
-                facets.append(utils.facet([a, c, e], material=self.bed_mat, fixed=True))
+                facets.append(utils.facet([a, b, c], material=bed_mat, fixed=True))
+                facets.append(utils.facet([a, c, e], material=bed_mat, fixed=True))
         return list(O.bodies.append(facets))
 
-    def _set_engines(self):
-        self.O.engines = self.base_engines + [self.drag_engines[k] for k in sorted(self.drag_engines)] + [self.newton]
+    def assemble(self) -> None:
+        """Put the engines into ``O.engines`` in the model's order (see the module docstring)."""
+        start, mid = self._blocks()
+        by = {lab: e for t in start + mid for lab, e in t.labelled().items()}
+        engines = [by[lab] for lab in self._start_labels()]
+        engines += self.contacts.engines()
+        engines += [by[lab] for lab in self._mid_labels()]
+        engines += self.drag.level_engines()
+        self.O.engines = engines + [self.newton]
 
-    def _choose_dt(self, dt_override: float | None) -> float:
-        cfg = self.cfg
-        c_max = self.max_drag_coefficient()
-        dt_drag = ph.drag_time_step_limit(self.mass, c_max)
-        if dt_override is not None:
-            return float(dt_override)
-        if cfg.run.dt == "auto":
-            dt = cfg.run.dt_safety * self.dt_critical
-            if dt > dt_drag:
-                self.log(f"time step limited by the drag (C dt/m <= 1): {dt:.4g} -> {dt_drag:.4g} s")
-                dt = dt_drag
-            return dt
-        return float(cfg.run.dt)
+    def engine_table(self) -> list[EngineInfo]:
+        """The engines actually in ``O.engines`` (label, class, period), described by their terms."""
+        plan = {i.label: i for i in self.engine_plan()}
+        rows = []
+        for e in self.O.engines:
+            cls = type(e).__name__
+            if cls == "LinearDragEngine":
+                what = f"drag level C = {6 * math.pi * e.nu * self.R:.4g} kg/s, {len(e.ids)} particles" + \
+                       (" (idle)" if e.dead else "")
+                rows.append(EngineInfo(e.label, cls, 1, what))
+                continue
+            info = plan.get(e.label)
+            period = info.period if info else int(getattr(e, "iterPeriod", 1) or 1)
+            what = info.what if info else ""
+            if getattr(e, "dead", False) and cls == "PyRunner":
+                what += " [switched off now]"
+            rows.append(EngineInfo(e.label, cls, period, what))
+        return rows
 
-    def max_drag_coefficient(self) -> float:
-        """Largest drag coefficient any particle can get (kg/s)."""
-        cfg, d = self.cfg, self.pk.diameter
-        cb = cfg.drag.friction_scale * float(np.max(self.pk.geometry.friction)) * d * d if cfg.bed.kind != "none" else 0
-        return max(cfg.drag.air * d * d, cfg.drag.water * d * d if cfg.water.enabled else 0.0, cb)
+    # ------------------------------------------------------------------ stepping
+    def advance(self, n: int = 1, stop=None) -> None:
+        """``n`` steps of the whole model (every engine of ``O.engines``).
 
-    # ------------------------------------------------------------------ state access
+        Small counts step in this thread (``O.step()``); larger ones run YADE's
+        own loop (``O.run(n)``) while this thread polls it every 2 ms (``O.run(n,
+        True)`` waits in steps of 40 ms), pausing it early when ``stop()`` turns
+        true (a signal arrived) or when a model engine asked for a pause (the
+        phase switch, for the runner). Both run the same engines. A failure
+        raised by a model engine (UnstableError, ...) is re-raised as itself.
+        """
+        self.state.invalidate()
+        self.pause_requested = False
+        O = self.O
+        try:
+            if n <= RUN_THRESHOLD:
+                for _ in range(n):
+                    O.step()
+                    if self.pause_requested or (stop is not None and stop()):
+                        break
+            else:
+                O.run(int(n))
+                while O.running:
+                    time.sleep(0.002)
+                    if stop is not None and stop():
+                        O.pause()
+                O.wait()
+        except RuntimeError:
+            exc, self.failure = self.failure, None
+            if exc is not None:
+                raise exc from None
+            raise
+        finally:
+            self.state.invalidate()
+
+    def request_pause(self) -> None:
+        """Called by an engine: end the current advance() after this step."""
+        self.pause_requested = True
+        self.O.pause()
+
+    def set_dt(self, dt: float) -> None:
+        """Change the time step (s); the engines that follow simulated time re-plan at the next step."""
+        self.O.dt = self.dt = float(dt)
+        self.output.replan_soon()
+        if self.phase.settling:
+            self.phase.engine.iterPeriod = 1
+
+    def bonds_changed(self) -> None:
+        """Bonds broke: the damped pair set changes."""
+        self.damping.bonds_changed()
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def time(self) -> float:
+        return float(self.O.time)
+
+    @property
+    def iter(self) -> int:
+        return int(self.O.iter)
+
+    @property
+    def box(self):
+        """Current size of the periodic cell (m), None for an ordinary scene."""
+        return None if self.periodic_cell is None else np.array(self.O.cell.size)
+
+    @property
+    def broken(self) -> np.ndarray:
+        """(M,) bool, bonds broken so far."""
+        return self.breakage.broken
+
+    @property
+    def broken_time(self) -> np.ndarray:
+        return self.breakage.broken_time
+
+    @property
+    def fracture_on(self) -> bool:
+        return self.breakage.fracture_on
+
+    @property
+    def dissipated(self) -> dict:
+        """Energy (J) dissipated by the Python-side terms so far: ``viscous`` (the pair damping)."""
+        return dict(viscous=self.damping.dissipated)
+
+    @property
+    def law_coh(self):
+        return self.contacts.law_coh
+
+    def state_arrays(self):
+        """The bulk state now (:class:`~yade_scripts.state.BulkState`: pos, vel, angvel, ori)."""
+        return self.state.get()
+
+    def kinetic_energy(self) -> float:
+        """Translational kinetic energy sum 1/2 m v^2 (J), seed eq. S3."""
+        v = self.state.get().vel
+        return 0.5 * self.mass * float(np.einsum("ij,ij->", v, v))
+
+    def bond_strain(self) -> np.ndarray:
+        """Axial strain of every bond (broken ones too: crevasse opening) (1)."""
+        return ph.bond_strain(self.state.get().pos, self.pk.bonds, self.pk.length0, self.box)
+
     def count_bonds(self) -> int:
         """Number of intact cohesive interactions in YADE (a loop: slow for big scenes)."""
         CohFrictPhys = self.w.CohFrictPhys
@@ -329,48 +472,32 @@ class Simulation:
         a = np.array(pairs, dtype=np.int64).reshape(-1, 2)
         return a[np.lexsort((a[:, 1], a[:, 0]))]
 
-    def state(self) -> dict:
-        """Bulk state of the particles (cached per step): pos, vel, angvel (N,3), ori (N,4) as (w,x,y,z)."""
-        it = self.O.iter
-        if self._state is not None and self._state_iter == it:
-            return self._state
-        vals = self.w.Subdomain().getStateValuesFromIds(self.ids)
-        raw = np.fromiter(vals, dtype=float, count=13 * self.N).reshape(self.N, 13)
-        self._state = dict(pos=raw[:, 0:3], vel=raw[:, 3:6], angvel=raw[:, 6:9],
-                           ori=raw[:, [12, 9, 10, 11]])
-        self._state_iter = it
-        return self._state
+    def sum_force(self, ids, direction=(1.0, 0.0, 0.0)) -> float:
+        """Total force (N) on bodies ``ids`` along ``direction`` at the last step."""
+        return float(self.utils.sumForces([int(i) for i in ids], self.Vector3(*direction)))
 
-    def write_velocities(self, vel: np.ndarray | None = None, angvel: np.ndarray | None = None) -> None:
-        """Write velocities (N,3) and/or angular velocities back to YADE.
+    def hint(self) -> str:
+        """What to change when the run blew up at this step."""
+        ratio = self.dt / self.dt_critical
+        if ratio > 1.0:
+            return (f"dt = {self.dt:.4g} s is {ratio:.2f} x the critical step {self.dt_critical:.4g} s: "
+                    'use run.dt = "auto" or a smaller run.dt')
+        return (f"dt = {self.dt:.4g} s ({ratio:.2f} x critical): try a smaller run.dt_safety, "
+                "more damping (damping.pair_ratio) or check the loads")
 
-        Body by body through the State objects: Subdomain.setStateValuesFromIds
-        (the bulk setter of YADE 2023.02a) leaks every float passed to it
-        (measured 32 bytes per value per call), which exhausted 24 GB within
-        5000 steps of the demo, so it is not used.
-        """
-        if self._states is None:
-            self._states = [self.O.bodies[i].state for i in range(self.N)]
-        V = self.Vector3
-        if vel is not None and angvel is not None:
-            for st, r in zip(self._states, np.hstack([vel, angvel]).tolist()):
-                st.vel = V(r[0], r[1], r[2])
-                st.angVel = V(r[3], r[4], r[5])
-        elif vel is not None:
-            for st, r in zip(self._states, vel.tolist()):
-                st.vel = V(r[0], r[1], r[2])
-        elif angvel is not None:
-            for st, r in zip(self._states, angvel.tolist()):
-                st.angVel = V(r[0], r[1], r[2])
-        self._state_iter = -1
-
+    # ------------------------------------------------------------------ driving a scene (experiments)
     def set_velocities(self, ids, vel) -> None:
         """Set the velocity of particles ``ids`` to ``vel`` ((3,) or (k,3)) m/s."""
         V = self.Vector3
         vel = np.broadcast_to(np.asarray(vel, dtype=float), (len(ids), 3))
         for i, v in zip(ids, vel):
             self.O.bodies[int(i)].state.vel = V(*map(float, v))
-        self._state_iter = -1
+        self.state.invalidate()
+
+    def set_angular_velocity(self, i: int, omega) -> None:
+        """Set the angular velocity (rad/s) of particle ``i``."""
+        self.O.bodies[int(i)].state.angVel = self.Vector3(*map(float, omega))
+        self.state.invalidate()
 
     def block(self, ids, dofs: str) -> None:
         """Block degrees of freedom ('xyzXYZ' letters) of particles ``ids`` and zero their velocity there.
@@ -387,331 +514,35 @@ class Simulation:
             st.vel = V(*(float(v) * m for v, m in zip(st.vel, mask[:3])))
             st.angVel = V(*(float(v) * m for v, m in zip(st.angVel, mask[3:])))
         self.dof_free[ids] = mask
-        self._state_iter = -1
+        self.state.invalidate()
 
     def set_loads(self, ids, force) -> None:
         """Constant external forces (N) on particles ``ids`` (added to buoyancy)."""
-        self.loads[np.asarray(ids, dtype=np.int64)] = np.asarray(force, dtype=float)
-        self._apply_perm_forces(np.asarray(ids, dtype=np.int64))
+        self.buoyancy.set_loads(ids, force)
 
-    def sum_force(self, ids, direction=(1.0, 0.0, 0.0)) -> float:
-        """Total force (N) on bodies ``ids`` along ``direction`` at the last step."""
-        return float(self.utils.sumForces([int(i) for i in ids], self.Vector3(*direction)))
-
-    @property
-    def time(self) -> float:
-        return float(self.O.time)
-
-    @property
-    def iter(self) -> int:
-        return int(self.O.iter)
-
-    def advance(self, n: int = 1) -> None:
-        """``n`` time steps of the full model: YADE's step, then the Python-side physics.
-
-        After every step: viscous pair damping (damping.mode = "viscous");
-        every ``drag.update_interval`` steps: drag levels and buoyancy; every
-        ``fracture.check_interval`` steps (once fracture is on): the combined
-        breakage rule.
-        """
-        O = self.O
-        viscous = self.damping_mode == "viscous"
-        damp_every = self.cfg.damping.interval
-        zone_every = self.cfg.drag.update_interval
-        check_every = self.cfg.fracture.check_interval
-        for _ in range(n):
-            O.step()
-            it = O.iter
-            if viscous and it % damp_every == 0:
-                self.viscous_damping(damp_every)
-            if it % zone_every == 0:
-                self.update_zones()
-                if viscous:
-                    self.update_touching()
-            if self.fracture_on and it % check_every == 0:
-                self.check_breakage()
-
-    @property
-    def damping_mode(self) -> str:
-        """The damping in use now: damping.mode, or "newton" while fast-settling."""
-        return "newton" if self.fast_settling else self.cfg.damping.mode
-
-    def set_settling(self, settling: bool) -> None:
-        """Switch the fast-settle shortcut (settle.mode = "fast") on or off.
-
-        While settling fast: dt = settle.dt_safety x critical step (within the
-        drag limit) and YADE's non-viscous damping settle.newton; afterwards the
-        run's own dt and damping. With settle.mode = "physical" nothing changes.
-        """
-        cfg = self.cfg
-        fast = settling and cfg.settle.mode == "fast"
-        self.fast_settling = fast
-        if fast:
-            dt = min(cfg.settle.dt_safety * self.dt_critical, ph.drag_time_step_limit(self.mass, self.max_drag_coefficient()))
-            self.newton.damping = cfg.settle.newton
-        else:
-            dt = self.dt_run
-            self.newton.damping = cfg.damping.newton if cfg.damping.mode == "newton" else 0.0
-        if fast:
-            self.log(f"fast settling until fracture.after_time: dt = {dt:.4g} s, non-viscous damping "
-                     f"{cfg.settle.newton}")
-        self.O.dt = self.dt = dt
-
-    # ------------------------------------------------------------------ derived quantities
-    def kinetic_energy(self) -> float:
-        """Translational kinetic energy sum 1/2 m v^2 (J), seed eq. S3."""
-        v = self.state()["vel"]
-        return 0.5 * self.mass * float(np.einsum("ij,ij->", v, v))
-
-    @property
-    def box(self):
-        """Current size of the periodic cell (m), None for an ordinary scene."""
-        return None if self.periodic_cell is None else np.array(self.O.cell.size)
-
-    def bond_strain(self) -> np.ndarray:
-        """Axial strain of every bond (broken ones too: crevasse opening) (1)."""
-        return ph.bond_strain(self.state()["pos"], self.bonds, self.length0, self.box)
-
-    # ------------------------------------------------------------------ external forces
-    def _apply_perm_forces(self, idx: np.ndarray) -> None:
-        F = self.perm_force
-        new = self.loads[idx].copy()
-        new[:, 2] += ph.buoyancy_force(self.submerged[idx], self.mass, self.cfg.gravity.g,
-                                       self.cfg.ice.density, self.cfg.water.density)
-        changed = np.any(new != F[idx], axis=1)
-        V = self.Vector3
-        for i, f in zip(idx[changed], new[changed]):
-            self.O.forces.setPermF(int(i), V(float(f[0]), float(f[1]), float(f[2])))
-        F[idx] = new
-
-    def update_zones(self, force: bool = False) -> None:
-        """Re-bin drag levels and buoyancy from the current positions."""
-        cfg = self.cfg
-        t = time.perf_counter()
-        pos = self.state()["pos"]
-        x, y, z = pos[:, 0], pos[:, 1], pos[:, 2]
-        g = self.pk.geometry
-        # buoyancy
-        if cfg.water.enabled:
-            sub = ph.submerged_fraction(z, cfg.water.sea_level, self.pk.layer_spacing)
-        else:
-            sub = np.zeros(self.N)
-        changed = np.flatnonzero(sub != self.submerged)
-        self.submerged = sub
-        if len(changed) or force:
-            self._apply_perm_forces(np.arange(self.N) if force else changed)
-        # drag levels
-        d = self.pk.diameter
-        bed_z = g.sample("bed", x, y) if cfg.bed.kind != "flat" else np.full(self.N, cfg.bed.z)
-        cbed = cfg.drag.friction_scale * g.sample("friction", x, y) * d * d
-        coef = self.drag_profile.quantized(z, bed_z, cbed, cfg.drag.levels)
-        coef[self.immobile] = 0.0
-        if force or np.any(coef != self.drag_coef):
-            self._assign_drag(coef)
-        self.timings["python"] += time.perf_counter() - t
-
-    def _assign_drag(self, coef: np.ndarray) -> None:
-        w = self.w
-        order = np.argsort(coef, kind="stable")
-        vals, starts = np.unique(coef[order], return_index=True)
-        groups = np.split(order, starts[1:])
-        wanted = {}
-        for v, idx in zip(vals, groups):
-            if v > 0:
-                wanted[float(v)] = idx
-        old = np.nan_to_num(self.drag_coef, nan=-1.0)
-        rebuilt = False
-        for v, idx in wanted.items():
-            eng = self.drag_engines.get(v)
-            if eng is None:
-                eng = w.LinearDragEngine(ids=[int(i) for i in idx], nu=v / (6.0 * math.pi * self.R))
-                self.drag_engines[v] = eng
-                rebuilt = True
-            elif np.any(old[idx] != v) or len(eng.ids) != len(idx):
-                eng.ids = [int(i) for i in idx]
-            eng.dead = False
-        for v, eng in self.drag_engines.items():
-            if v not in wanted and not eng.dead:
-                eng.ids = []
-                eng.dead = True
-        if rebuilt:
-            self._set_engines()
-        self.drag_coef = coef
-
-    # ------------------------------------------------------------------ damping
-    def update_touching(self) -> None:
-        """Recompute which broken bonds' particles touch (they keep the pair damping)."""
-        touching = np.zeros(len(self.bonds), dtype=bool)
-        if self.broken.any():
-            pos = self.state()["pos"]
-            k = np.flatnonzero(self.broken)
-            dv = ph.bond_vectors(pos, self.bonds[k], self.box)
-            touching[k] = np.einsum("ij,ij->i", dv, dv) < (self.pk.diameter ** 2)
-        if not np.array_equal(touching, self.touching):
-            self.touching = touching
-            self._laplacian = None
-
-    def _damped_pairs(self) -> np.ndarray:
-        return self.bonds[~self.broken | self.touching]
-
-    def _build_laplacian(self):
-        from scipy.sparse import coo_matrix
-
-        pairs = self._damped_pairs()
-        i, j = pairs[:, 0], pairs[:, 1]
-        n = self.N
-        A = coo_matrix((np.ones(2 * len(pairs)), (np.concatenate([i, j]), np.concatenate([j, i]))), shape=(n, n)).tocsr()
-        deg = np.asarray(A.sum(axis=1)).ravel()
-        from scipy.sparse import diags
-
-        L = (diags(deg) - A).tocsr()
-        self._laplacian = (L, float(deg.max()) if len(deg) else 0.0)
-
-    def viscous_damping(self, steps: int = 1) -> None:
-        """Seed eq. S1 pair damping: dv_i = -dt/m sum_j C'(v_i - v_j), likewise for spin.
-
-        Explicit update v <- v - (s dt C'/m) L v with the graph Laplacian L of
-        bonded and touching pairs (momentum-conserving), applied once for the
-        last ``steps`` = s time steps (``damping.interval``); split into n
-        equal sub-steps so that (s dt C'/m) lambda_max(L) / n <= 1
-        (lambda_max <= 2 max degree), which keeps it stable for any ratio.
-        """
-        t = time.perf_counter()
-        if self._laplacian is None:
-            self._build_laplacian()
-        L, degmax = self._laplacian
-        s = self.state()
-        vel, ang = s["vel"].copy(), s["angvel"].copy()
-        a = steps * self.dt * self.c_pair / self.mass
-        b = steps * self.dt * self.c_rot / self.inertia
-        free_v, free_w = self.dof_free[:, :3], self.dof_free[:, 3:]
-        e0 = 0.5 * self.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * self.inertia * np.einsum("ij,ij->", ang, ang)
-        for arr, coef, free in ((vel, a, free_v), (ang, b, free_w)):
-            nsub = max(1, int(math.ceil(coef * 2.0 * degmax)))
-            c = coef / nsub
-            for _ in range(nsub):
-                arr -= c * (L @ arr) * free
-        e1 = 0.5 * self.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * self.inertia * np.einsum("ij,ij->", ang, ang)
-        self.dissipated["viscous"] += e0 - e1
-        self.write_velocities(vel, ang)
-        self.timings["python"] += time.perf_counter() - t
-
-    # ------------------------------------------------------------------ fracture
     def enable_fracture(self) -> None:
-        """From now on bonds may break: tension by YADE (exact), the combined rule by check_breakage."""
-        eps_c = self.cfg.fracture.strain_threshold
-        CohFrictPhys = self.w.CohFrictPhys
-        n = 0
-        for inter in self.O.interactions:
-            if isinstance(inter.phys, CohFrictPhys):
-                inter.phys.normalAdhesion = inter.phys.kn * eps_c * self.pk.diameter
-                n += 1
-        self.fracture_on = True
-        self._below_at_last_check = None
-        self.log(f"t = {self.time:.4g} s: fracture enabled on {n} bonds (eps_c = {eps_c:g})")
+        """Let bonds break from now on (normally the phase switch does this at fracture.after_time)."""
+        self.breakage.enable()
 
     def check_breakage(self) -> int:
-        """Apply the combined rule to intact bonds; returns the number broken now.
-
-        Bonds YADE broke in pure tension since the last check are found among
-        the candidates (load >= eps_c / 2) and recorded too; a full
-        :meth:`reconcile_bonds` at each frame catches any that sprang back.
-        """
-        if not self.fracture_on:
-            return 0
-        t = time.perf_counter()
-        cfg = self.cfg.fracture
-        s = self.state()
-        intact = np.flatnonzero(~self.broken)
-        pairs = self.bonds[intact]
-        eps = ph.bond_strain(s["pos"], pairs, self.length0[intact], self.box)
-        rot = ph.relative_rotation(s["ori"], pairs, cfg.rotation_measure)
-        load = ph.breakage_load(eps, rot, cfg.bending_weight)
-        over = load >= cfg.strain_threshold
-        cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
-        # overload: bonds that were below eps_c at the previous check and are far above it now
-        # (bonds already beyond eps_c when fracture is switched on simply break: not an overload)
-        fresh = over & self._below_at_last_check[intact] if self._below_at_last_check is not None else None
-        self._below_at_last_check = np.zeros(len(self.bonds), dtype=bool)
-        self._below_at_last_check[intact[~over]] = True
-        if fresh is not None and fresh.any():
-            loads = load[fresh] / cfg.strain_threshold
-            self.max_overload = max(self.max_overload, float(loads.max()))
-            # a lone bond hit by an impact can jump far past eps_c within one interval; a check interval
-            # that is too long shows as a typical (median) overload of many bonds breaking at one check
-            if len(loads) >= 5:
-                typical = float(np.median(loads))
-                self.median_overload = max(self.median_overload, typical)
-                if cfg.max_overload > 0 and typical > cfg.max_overload:
-                    if self.dt > self.dt_critical:
-                        # bonds stretched far past eps_c within a few steps at a step above the critical one:
-                        # the integration is blowing up; say so rather than blame the check interval
-                        raise UnstableError(
-                            f"{len(loads)} bonds were stretched to {typical:.3g} x eps_c (median) within "
-                            f"{cfg.check_interval} steps at t = {self.time:.6g} s (step {self.iter})", self._hint())
-                    raise UnstableError(
-                        f"{len(loads)} bonds were loaded to {typical:.2f} x eps_c (median) before the breakage check "
-                        f"at t = {self.time:.6g} s (step {self.iter}): fracture.check_interval = "
-                        f"{cfg.check_interval} steps is too long",
-                        f"use a smaller fracture.check_interval (1 checks every step), or raise "
-                        f"fracture.max_overload = {cfg.max_overload}")
-        O, CohFrictPhys = self.O, self.w.CohFrictPhys
-        newly = []
-        for k in intact[over]:
-            i, j = int(self.bonds[k, 0]), int(self.bonds[k, 1])
-            inter = O.interactions[i, j] if O.interactions.has(i, j) else None
-            if inter is not None and isinstance(inter.phys, CohFrictPhys):
-                O.interactions.erase(i, j)
-            newly.append(k)
-        for k in cand:
-            i, j = int(self.bonds[k, 0]), int(self.bonds[k, 1])
-            if not O.interactions.has(i, j) or not isinstance(O.interactions[i, j].phys, CohFrictPhys):
-                newly.append(k)
-        if newly:
-            newly = np.array(newly, dtype=np.int64)
-            self.broken[newly] = True
-            self.broken_time[newly] = self.time
-            self._laplacian = None
-        self.timings["python"] += time.perf_counter() - t
-        return len(newly)
+        """Apply the combined rule now (normally the ``breakage`` engine does); returns bonds broken."""
+        self.state.invalidate()
+        return self.breakage.run()
 
     def reconcile_bonds(self) -> int:
-        """Compare the bookkeeping with YADE's intact bonds (full loop); returns bonds found broken."""
-        if not self.fracture_on:
-            return 0
-        t = time.perf_counter()
-        pairs = self.yade_bond_pairs()
-        key = self.bonds[:, 0] * self.N + self.bonds[:, 1]
-        alive = np.isin(key, pairs[:, 0] * self.N + pairs[:, 1])
-        missing = np.flatnonzero(~alive & ~self.broken)
-        if len(missing):
-            self.broken[missing] = True
-            self.broken_time[missing] = self.time
-            self._laplacian = None
-        self.timings["python"] += time.perf_counter() - t
-        return len(missing)
+        return self.breakage.reconcile()
 
-    # ------------------------------------------------------------------ health
+    def cut_bonds(self, mask: np.ndarray) -> None:
+        """Remove the bonds in ``mask`` before loading (a notch); they count as broken."""
+        self.breakage.cut(mask)
+
+    def update_zones(self) -> None:
+        """Re-evaluate buoyancy and drag levels from the positions now (normally their engines do)."""
+        self.state.invalidate()
+        self.buoyancy.run(force=True)
+        self.drag.run(force=True)
+
     def health_check(self, bounds_lo: np.ndarray, bounds_hi: np.ndarray) -> None:
-        """Raise :class:`UnstableError` on NaN, runaway speed or particles leaving the domain."""
-        s = self.state()
-        pos, vel = s["pos"], s["vel"]
-        if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel))):
-            raise UnstableError(f"non-finite positions or velocities at t = {self.time:.6g} s (step {self.iter})",
-                                self._hint())
-        vmax = float(np.sqrt(np.max(np.einsum("ij,ij->i", vel, vel)))) if self.N else 0.0
-        if vmax > self.cfg.run.max_speed:
-            raise UnstableError(f"a particle moves at {vmax:.3g} m/s > run.max_speed = {self.cfg.run.max_speed} m/s "
-                                f"at t = {self.time:.6g} s (step {self.iter})", self._hint())
-        out = np.any((pos < bounds_lo) | (pos > bounds_hi), axis=1)
-        if out.any():
-            raise UnstableError(f"{int(out.sum())} particles left the domain at t = {self.time:.6g} s "
-                                f"(step {self.iter}; first: particle {int(np.argmax(out))})", self._hint())
-
-    def _hint(self) -> str:
-        ratio = self.dt / self.dt_critical
-        if ratio > 1.0:
-            return (f"dt = {self.dt:.4g} s is {ratio:.2f} x the critical step {self.dt_critical:.4g} s: "
-                    'use run.dt = "auto" or a smaller run.dt')
-        return (f"dt = {self.dt:.4g} s ({ratio:.2f} x critical): try a smaller run.dt_safety, "
-                "more damping (damping.pair_ratio) or check the loads")
+        """Raise :class:`UnstableError` on NaN, runaway speed or particles outside the given box."""
+        self.state.invalidate()
+        self.health.check((bounds_lo, bounds_hi))

@@ -1,0 +1,94 @@
+"""The checkpoint schema: one YADE scene file plus the model's Python state.
+
+A checkpoint is a folder with
+
+* ``scene.yade``: ``O.save`` of the scene (bodies, interactions with their
+  bond forces, materials, every engine with its schedule, the step, the time);
+* ``python.npz``: ``schema`` (this module's :data:`SCHEMA`), then every term's
+  :meth:`~yade_scripts.terms.base.Term.state_dict` entry as ``<term>.<key>``
+  and the caller's own entries as ``run.<key>``.
+
+:func:`load` rebuilds the :class:`~yade_scripts.simulation.Simulation` around
+the loaded scene (terms find their engines by label) and restores each term;
+what ``O.load`` does not keep (permanent forces) the terms write again. A
+resumed run continues with the same engines and schedules; it is equal to the
+uninterrupted run to round-off, not bit for bit, because YADE rebuilds its
+interaction container in another order on load (force sums change in the last
+bit).
+
+:func:`open_checkpoint` is the entry point for a YADE session (``yade -x``,
+the GUI, a notebook): it opens the newest checkpoint of a run folder, ready
+for ``O.run()``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+SCHEMA = 2   # 1: the single-class simulator of 2026-12-15 (no engines for the Python terms)
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used (wrong schema, missing files)."""
+
+
+def save(sim, folder: Path, run_state: dict | None = None) -> None:
+    """Write ``folder/scene.yade`` and ``folder/python.npz`` (the folder must exist)."""
+    folder = Path(folder)
+    sim.O.save(str(folder / "scene.yade"))
+    entries = {"schema": np.array(SCHEMA)}
+    for t in sim.terms:
+        for k, v in t.state_dict().items():
+            entries[f"{t.name}.{k}"] = np.asarray(v)
+    for k, v in (run_state or {}).items():
+        entries[f"run.{k}"] = np.asarray(v)
+    np.savez(folder / "python.npz", **entries)
+
+
+def load(cfg, packing, folder: Path, log=None):
+    """Reopen a checkpoint; returns ``(simulation, run_state)``."""
+    from .simulation import Simulation
+
+    folder = Path(folder)
+    scene, npz_path = folder / "scene.yade", folder / "python.npz"
+    for p in (scene, npz_path):
+        if not p.is_file():
+            raise CheckpointError(f"{folder}: incomplete checkpoint ({p.name} missing)")
+    with np.load(npz_path) as npz:
+        data = {k: npz[k] for k in npz.files}
+    schema = int(data.get("schema", 1))
+    if schema != SCHEMA:
+        raise CheckpointError(f"{folder}: checkpoint schema {schema} was written by another version of this "
+                              f"program (this one reads schema {SCHEMA}); rerun the run from the start")
+    sim = Simulation(cfg, packing, log=log, scene_file=scene)
+    for t in sim.terms:
+        prefix = f"{t.name}."
+        state = {k[len(prefix):]: v for k, v in data.items() if k.startswith(prefix)}
+        if state:
+            t.load_state_dict(state)
+    sim.phase.begin()
+    run_state = {k[4:]: v for k, v in data.items() if k.startswith("run.")}
+    return sim, run_state
+
+
+def open_checkpoint(run_dir, threads: int | None = None, log=print):
+    """Open the newest checkpoint of a run folder for interactive use; returns the Simulation.
+
+    ``O.run()`` then advances the whole model (its engines are in ``O.engines``).
+    """
+    import json
+
+    from glacier_setup.config import load_config
+    from glacier_setup.packing import build_packing
+
+    run_dir = Path(run_dir)
+    ptr = run_dir / "checkpoint.json"
+    if not ptr.is_file():
+        raise CheckpointError(f"{run_dir}: no checkpoint.json (the run left no checkpoint)")
+    latest = json.loads(ptr.read_text())["latest"]
+    cfg = load_config(run_dir / "config.resolved.toml")
+    if threads is not None:
+        cfg = cfg.replace(**{"run.threads": threads})
+    sim, _ = load(cfg, build_packing(cfg), run_dir / latest, log=log)
+    return sim

@@ -1,0 +1,119 @@
+"""What every model term shares: labelled engines, a schedule, checkpointed state.
+
+A term is one part of the HiDEM model (seed eq. S1 and section 1.4): the beam
+bonds and Hertz contacts, buoyancy, zoned drag, the pair damping, breakage,
+the settle -> fracture switch, the health checks, the output. Each term
+
+* creates its **labelled YADE engines** (:meth:`Term.build`), which the
+  :class:`~yade_scripts.simulation.Simulation` puts into ``O.engines``; a term
+  whose work is Python gets a ``PyRunner`` whose command calls back into the
+  term (:func:`py_runner`), so that ``O.step()``, ``O.run()``, YADE's GUI and
+  ``yade -x`` scripts all advance the whole model;
+* describes them (:meth:`Term.info`: label, YADE class, period in steps and
+  what it does) for ``hidem check --engines`` and the run log;
+* keeps its Python-side state in numpy arrays that :meth:`Term.state_dict`
+  and :meth:`Term.load_state_dict` turn into checkpoint entries (the schema is
+  assembled in :mod:`yade_scripts.checkpoint`); YADE's own objects come back
+  with ``O.load`` and are found again by label (:meth:`Term.relink`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: the command every model PyRunner runs: it looks the term up in the running Simulation
+COMMAND = "import yade_scripts.simulation as _hidem; _hidem.engine_call({label!r})"
+
+
+@dataclass(frozen=True)
+class EngineInfo:
+    """One engine of the scene: ``label``, YADE ``cls``, ``period`` in steps (1: every step), ``what`` it does."""
+
+    label: str
+    cls: str
+    period: int
+    what: str
+
+
+def py_runner(w, label: str, period: int, dead: bool = False):
+    """A PyRunner that calls the term registered under ``label`` every ``period`` steps."""
+    return w.PyRunner(command=COMMAND.format(label=label), iterPeriod=int(period), label=label, dead=dead)
+
+
+def revive(engine, period: int, it: int) -> None:
+    """Switch a periodic engine on at step ``it`` so that it keeps firing at multiples of ``period``.
+
+    A PyRunner fires when ``iter - iterLast >= iterPeriod``; setting
+    ``iterLast`` to the last multiple of the period at or before ``it`` makes
+    the first call fall on the next multiple, as if it had been running all
+    along. (YADE's PeriodicEngine resets ``iterLast`` to the current step at
+    its first evaluation, ``nDone == 0``; an engine that started dead has
+    never been evaluated, so ``nDone`` is set too.)
+    """
+    engine.iterLast = (int(it) // int(period)) * int(period)
+    engine.nDone = max(int(engine.nDone), 1)
+    engine.dead = False
+
+
+def steps_until(t: float, dt: float, t_event: float) -> int:
+    """Steps from time t until the first step whose start time reaches ``t_event`` (>= 1), at a constant dt."""
+    import math
+
+    if dt <= 0 or t_event <= t:
+        return 1
+    return max(1, int(math.ceil((t_event - t) / dt)))
+
+
+def schedule_in(engine, steps: int, it: int) -> None:
+    """Make a PyRunner fire next ``steps`` steps after step ``it`` (engines that follow simulated time).
+
+    Such engines plan one step early and check again (their conditions are
+    exact comparisons of the step's time), so a plan computed as t + k dt never
+    skips the step the per-step check would pick.
+    """
+    engine.iterPeriod = max(1, int(steps) - 1)
+    engine.iterLast = int(it)
+    engine.nDone = max(int(engine.nDone), 1)
+
+
+class Term:
+    """Base class of the model terms (see module docstring).
+
+    ``labels``: the labels of the PyRunners this term answers to (their
+    ``run`` is :meth:`run` unless :meth:`handler` says otherwise).
+    """
+
+    name = "term"
+    labels: tuple[str, ...] = ()
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.cfg = sim.cfg
+
+    # ---- engines
+    def build(self) -> None:
+        """Create this term's YADE objects (before the first step)."""
+
+    def labelled(self) -> dict:
+        """label -> the PyRunner answering to it (Simulation.assemble places them)."""
+        return {lab: getattr(self, "engine") for lab in self.labels[:1]}
+
+    def relink(self, by_label: dict) -> None:
+        """Find this term's engines again after ``O.load`` (``by_label``: label -> engine)."""
+
+    def info(self) -> list[EngineInfo]:
+        return []
+
+    def handler(self, label: str):
+        """The callable a PyRunner labelled ``label`` runs."""
+        return self.run
+
+    def run(self) -> None:
+        """The term's work at one of its steps (called by its PyRunner)."""
+
+    # ---- checkpoints
+    def state_dict(self) -> dict:
+        """Arrays (and scalars) that, with ``O.save``, restore this term exactly."""
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what :meth:`state_dict` returned."""

@@ -1,0 +1,185 @@
+"""The HiDEM breakage rule (seed eq. S2): a beam breaks when eps + w |theta_i - theta_j| >= eps_c.
+
+Two parts, both only after fracture is enabled (``fracture.after_time``):
+
+* **pure tension**, exactly, every step, by YADE itself: every bond gets
+  ``normalAdhesion = kn eps_c L`` with ``fragile``, so the cohesive law erases
+  it the step its tension exceeds kn eps_c L, i.e. eps >= eps_c;
+* **the combined rule** with the relative rotation (PyRunner ``breakage``,
+  every ``fracture.check_interval`` steps): eps from the bond vector,
+  |theta_i - theta_j| from the particles' orientations
+  (:func:`glacier_setup.physics.relative_rotation`), bonds at or beyond eps_c
+  are erased. Bonds YADE broke since the last check are recorded too (they are
+  among the bonds loaded to >= eps_c / 2); :meth:`Breakage.reconcile` compares
+  the bookkeeping with YADE's bonds in full before every frame.
+
+A broken bond carries no force and never heals; the pair becomes a
+Hertz-Mindlin contact while it touches (see :mod:`.contacts`).
+
+Overload check: bonds that were below eps_c at one check and far beyond it at
+the next mean the check interval is too long. If >= 5 bonds break at one check
+with a median load above ``fracture.max_overload`` x eps_c the run stops (exit 3).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from glacier_setup import physics as ph
+
+from .base import EngineInfo, Term, py_runner, revive
+
+
+class Breakage(Term):
+    name = "breakage"
+    labels = ("breakage",)
+
+    def __init__(self, sim):
+        super().__init__(sim)
+        M = sim.pk.n_bonds
+        self.period = self.cfg.fracture.check_interval
+        self.broken = np.zeros(M, dtype=bool)
+        self.broken_time = np.full(M, np.nan)
+        self.fracture_on = False
+        self.below_at_last_check = None   # (M,) bool or None: bonds below eps_c at the previous check
+        self.median_overload = 0.0        # largest median overload of >= 5 bonds broken at one check
+        self.max_overload = 0.0           # largest (eps + w theta) / eps_c of a bond broken by the combined rule
+
+    def build(self) -> None:
+        self.engine = py_runner(self.sim.w, "breakage", self.period, dead=True)
+
+    def relink(self, by_label: dict) -> None:
+        self.engine = by_label["breakage"]
+
+    def info(self) -> list[EngineInfo]:
+        f = self.cfg.fracture
+        if not f.enabled:
+            return [EngineInfo("breakage", "PyRunner", self.period, "off (fracture.enabled = false)")]
+        return [EngineInfo("breakage", "PyRunner", self.period,
+                           f"combined rule eps + {f.bending_weight} |theta_i - theta_j| >= {f.strain_threshold} "
+                           f"(seed eq. S2) after t = {f.after_time} s; pure tension is YADE's, every step")]
+
+    # ---- switching
+    def enable(self) -> None:
+        """From now on bonds may break: tension by YADE (exact), the combined rule by this term (idempotent)."""
+        if self.fracture_on:
+            return
+        sim = self.sim
+        eps_c = self.cfg.fracture.strain_threshold
+        CohFrictPhys = sim.w.CohFrictPhys
+        n = 0
+        for inter in sim.O.interactions:
+            if isinstance(inter.phys, CohFrictPhys):
+                inter.phys.normalAdhesion = inter.phys.kn * eps_c * sim.pk.diameter
+                n += 1
+        self.fracture_on = True
+        self.below_at_last_check = None
+        revive(self.engine, self.period, sim.iter)
+        sim.log(f"t = {sim.time:.4g} s: fracture enabled on {n} bonds (eps_c = {eps_c:g})")
+
+    # ---- work
+    def run(self) -> int:
+        """Apply the combined rule to the intact bonds; returns the number found broken now."""
+        if not self.fracture_on:
+            return 0
+        sim = self.sim
+        cfg = self.cfg.fracture
+        s = sim.state.get()
+        bonds = sim.pk.bonds
+        intact = np.flatnonzero(~self.broken)
+        pairs = bonds[intact]
+        eps = ph.bond_strain(s.pos, pairs, sim.pk.length0[intact], sim.box)
+        rot = ph.relative_rotation(s.ori, pairs, cfg.rotation_measure)
+        load = ph.breakage_load(eps, rot, cfg.bending_weight)
+        over = load >= cfg.strain_threshold
+        cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
+        # overload: bonds that were below eps_c at the previous check and are far above it now
+        # (bonds already beyond eps_c when fracture is switched on simply break: not an overload)
+        fresh = over & self.below_at_last_check[intact] if self.below_at_last_check is not None else None
+        self.below_at_last_check = np.zeros(len(bonds), dtype=bool)
+        self.below_at_last_check[intact[~over]] = True
+        if fresh is not None and fresh.any():
+            self._overload(load[fresh] / cfg.strain_threshold)
+        O, CohFrictPhys = sim.O, sim.w.CohFrictPhys
+        newly = []
+        for k in intact[over].tolist():
+            i, j = int(bonds[k, 0]), int(bonds[k, 1])
+            inter = O.interactions[i, j] if O.interactions.has(i, j) else None
+            if inter is not None and isinstance(inter.phys, CohFrictPhys):
+                O.interactions.erase(i, j)
+            newly.append(k)
+        for k in cand.tolist():
+            i, j = int(bonds[k, 0]), int(bonds[k, 1])
+            if not O.interactions.has(i, j) or not isinstance(O.interactions[i, j].phys, CohFrictPhys):
+                newly.append(k)
+        if newly:
+            self._mark(np.array(newly, dtype=np.int64))
+        return len(newly)
+
+    def _overload(self, loads: np.ndarray) -> None:
+        from ..simulation import UnstableError
+
+        sim, cfg = self.sim, self.cfg.fracture
+        self.max_overload = max(self.max_overload, float(loads.max()))
+        # a lone bond hit by an impact can jump far past eps_c within one interval; a check interval
+        # that is too long shows as a typical (median) overload of many bonds breaking at one check
+        if len(loads) < 5:
+            return
+        typical = float(np.median(loads))
+        self.median_overload = max(self.median_overload, typical)
+        if cfg.max_overload > 0 and typical > cfg.max_overload:
+            if sim.dt > sim.dt_critical:
+                # bonds stretched far past eps_c within a few steps at a step above the critical one:
+                # the integration is blowing up; say so rather than blame the check interval
+                raise UnstableError(
+                    f"{len(loads)} bonds were stretched to {typical:.3g} x eps_c (median) within "
+                    f"{cfg.check_interval} steps at t = {sim.time:.6g} s (step {sim.iter})", sim.hint())
+            raise UnstableError(
+                f"{len(loads)} bonds were loaded to {typical:.2f} x eps_c (median) before the breakage check "
+                f"at t = {sim.time:.6g} s (step {sim.iter}): fracture.check_interval = "
+                f"{cfg.check_interval} steps is too long",
+                f"use a smaller fracture.check_interval (1 checks every step), or raise "
+                f"fracture.max_overload = {cfg.max_overload}", kind="bonds overloaded")
+
+    def _mark(self, idx: np.ndarray) -> None:
+        self.broken[idx] = True
+        self.broken_time[idx] = self.sim.time
+        self.sim.bonds_changed()
+
+    def cut(self, mask: np.ndarray) -> None:
+        """Remove bonds before a run (a notch of a validation specimen): erased in YADE, counted as broken."""
+        sim = self.sim
+        idx = np.flatnonzero(mask)
+        for k in idx.tolist():
+            sim.O.interactions.erase(int(sim.pk.bonds[k, 0]), int(sim.pk.bonds[k, 1]))
+        self._mark(idx)
+
+    def reconcile(self) -> int:
+        """Compare the bookkeeping with YADE's intact bonds (a full loop); returns the bonds found broken."""
+        if not self.fracture_on:
+            return 0
+        sim = self.sim
+        pairs = sim.yade_bond_pairs()
+        bonds = sim.pk.bonds
+        key = bonds[:, 0] * sim.N + bonds[:, 1]
+        alive = np.isin(key, pairs[:, 0] * sim.N + pairs[:, 1])
+        missing = np.flatnonzero(~alive & ~self.broken)
+        if len(missing):
+            self._mark(missing)
+        return len(missing)
+
+    # ---- checkpoints
+    def state_dict(self) -> dict:
+        below = self.below_at_last_check
+        return dict(broken=self.broken, broken_time=self.broken_time, fracture_on=np.array(self.fracture_on),
+                    below_known=np.array(below is not None),
+                    below_at_last_check=below if below is not None else np.zeros(0, dtype=bool),
+                    max_overload=np.array(self.max_overload), median_overload=np.array(self.median_overload))
+
+    def load_state_dict(self, state: dict) -> None:
+        self.broken = np.array(state["broken"], dtype=bool)
+        self.broken_time = np.array(state["broken_time"], dtype=float)
+        self.fracture_on = bool(state["fracture_on"])
+        self.below_at_last_check = np.array(state["below_at_last_check"], dtype=bool) \
+            if bool(state.get("below_known", False)) else None
+        self.max_overload = float(state.get("max_overload", 0.0))
+        self.median_overload = float(state.get("median_overload", 0.0))

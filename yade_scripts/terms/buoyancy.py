@@ -1,0 +1,90 @@
+"""Gravity and buoyancy (seed eq. S1, F_g and F_b).
+
+Gravity -m g acts on every particle through NewtonIntegrator's ``gravity``.
+Buoyancy is a permanent force (``O.forces.setPermF``) of
+f m g rho_w / rho_i upwards, with f the submerged fraction of the particle's
+cell (:func:`glacier_setup.physics.submerged_fraction`: linear over one layer
+spacing across sea level), so that a fully submerged particle feels
+(rho_w - rho_i) g V with V = m / rho_i, the cell volume. The fractions are
+re-evaluated from the positions every ``drag.update_interval`` steps; only
+particles whose force changed are written. Constant external loads of
+validation experiments (:meth:`Buoyancy.set_loads`) share the permanent force.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from glacier_setup import physics as ph
+
+from .base import EngineInfo, Term, py_runner
+
+
+class Buoyancy(Term):
+    name = "buoyancy"
+    labels = ("buoyancy",)
+
+    def __init__(self, sim):
+        super().__init__(sim)
+        N = sim.N
+        self.submerged = np.zeros(N)
+        self.loads = np.zeros((N, 3))
+        self.perm_force = np.zeros((N, 3))
+        self.period = self.cfg.drag.update_interval
+
+    def build(self) -> None:
+        self.engine = py_runner(self.sim.w, "buoyancy", self.period, dead=not self.cfg.water.enabled)
+
+    def relink(self, by_label: dict) -> None:
+        self.engine = by_label["buoyancy"]
+
+    def info(self) -> list[EngineInfo]:
+        if not self.cfg.water.enabled:
+            return [EngineInfo("buoyancy", "PyRunner", self.period, "off (water.enabled = false)")]
+        return [EngineInfo("buoyancy", "PyRunner", self.period,
+                           "re-evaluates the submerged fraction of every cell; permanent force f m g rho_w/rho_i up")]
+
+    def run(self, force: bool = False) -> None:
+        cfg = self.cfg
+        if cfg.water.enabled:
+            z = self.sim.state.get().pos[:, 2]
+            sub = ph.submerged_fraction(z, cfg.water.sea_level, self.sim.pk.layer_spacing)
+        else:
+            sub = np.zeros(self.sim.N)
+        changed = np.flatnonzero(sub != self.submerged)
+        self.submerged = sub
+        if force:
+            self._apply(np.arange(self.sim.N))
+        elif len(changed):
+            self._apply(changed)
+
+    def _apply(self, idx: np.ndarray) -> None:
+        cfg = self.cfg
+        F = self.perm_force
+        new = self.loads[idx].copy()
+        new[:, 2] += ph.buoyancy_force(self.submerged[idx], self.sim.mass, cfg.gravity.g, cfg.ice.density,
+                                       cfg.water.density)
+        changed = np.any(new != F[idx], axis=1)
+        V, forces = self.sim.Vector3, self.sim.O.forces
+        for i, f in zip(idx[changed].tolist(), new[changed].tolist()):
+            forces.setPermF(i, V(f[0], f[1], f[2]))
+        F[idx] = new
+
+    def set_loads(self, ids, force) -> None:
+        """Constant external forces (N) on particles ``ids``, added to buoyancy."""
+        ids = np.asarray(ids, dtype=np.int64)
+        self.loads[ids] = np.asarray(force, dtype=float)
+        self._apply(ids)
+
+    def state_dict(self) -> dict:
+        return dict(submerged=self.submerged, loads=self.loads, perm_force=self.perm_force)
+
+    def load_state_dict(self, state: dict) -> None:
+        self.submerged = np.array(state["submerged"], dtype=float)
+        self.loads = np.array(state["loads"], dtype=float)
+        # O.load does not keep permanent forces: write them again
+        pf = np.array(state["perm_force"], dtype=float)
+        V, forces = self.sim.Vector3, self.sim.O.forces
+        for i in np.flatnonzero(np.any(pf != 0, axis=1)).tolist():
+            f = pf[i]
+            forces.setPermF(i, V(float(f[0]), float(f[1]), float(f[2])))
+        self.perm_force = pf

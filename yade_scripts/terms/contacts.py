@@ -1,0 +1,86 @@
+"""Beam bonds and Hertz-Mindlin contacts: the InteractionLoop, its functors and the bonding step.
+
+* **Beams** (seed eq. S1, K_b): YADE's ``CohFrictPhys`` with the moment law
+  (``Law2_ScGeom6D_CohFrictPhys_CohesionMoment``: stretch, shear, bending,
+  torsion), stiffness from :func:`glacier_setup.physics.beam_stiffness`
+  (calibrated so the lattice has ``ice.young``). The bonds are created in the
+  first step (step 0) by ``Ip2_CohFrictMat_CohFrictMat_CohFrictPhys`` with
+  ``setCohesionNow`` for every pair within 1.01 d, which are exactly the
+  nearest-neighbour pairs ``glacier_setup`` found (checked).
+* **Contacts** (seed eq. S1, K_p): after step 0 the physics functor becomes
+  ``Ip2_FrictMat_FrictMat_MindlinPhys``, so every pair that touches without an
+  intact bond (a new contact, a broken bond) is a Hertz-Mindlin contact with
+  the restitution ``contact.restitution``; particle-bed contacts likewise
+  (bed: a wall or facets of ``contact.bed_young``).
+* Bonds never break here unless the breakage term enables fracture (their
+  cohesion is "unbreakable" until then).
+"""
+from __future__ import annotations
+
+import math
+
+from .base import EngineInfo, Term
+
+BIG = 1e30          # Pa, "unbreakable" cohesion before the fracture time
+DETECT = 1.01       # interaction detection factor at step 0 (bonds within 1.01 d; glacier_setup uses the same)
+
+
+class Contacts(Term):
+    """ForceResetter, collider and InteractionLoop with the beam and Hertz-Mindlin laws."""
+
+    name = "contacts"
+
+    def build(self) -> None:
+        sim, cfg, w, st, R = self.sim, self.cfg, self.sim.w, self.sim.stiff, self.sim.R
+        rho_sphere = sim.mass / (4.0 / 3.0 * math.pi * R ** 3)
+        self.ice_mat = w.CohFrictMat(
+            young=st.kn / R, poisson=st.ks / st.kn, density=rho_sphere,
+            frictionAngle=math.radians(cfg.contact.friction_angle),
+            normalCohesion=BIG, shearCohesion=BIG, momentRotationLaw=True, fragile=True, isCohesive=True,
+            alphaKr=st.kr / (R * R * st.ks), alphaKtw=st.ktw / (R * R * st.ks), etaRoll=-1.0, etaTwist=-1.0,
+            label="ice")
+        self.bed_mat = w.FrictMat(young=cfg.contact.bed_young, poisson=0.25,
+                                  frictionAngle=math.radians(cfg.contact.friction_angle), density=2700.0, label="bed")
+        sim.O.materials.append(self.ice_mat)
+        sim.O.materials.append(self.bed_mat)
+        self.bo1 = w.Bo1_Sphere_Aabb(aabbEnlargeFactor=DETECT)
+        self.ig2 = w.Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=DETECT)
+        ip2_coh = w.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)
+        self.ip2_mindlin = w.Ip2_FrictMat_FrictMat_MindlinPhys(en=cfg.contact.restitution, es=cfg.contact.restitution)
+        self.law_coh = w.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(always_use_moment_law=True)
+        self.law_mindlin = w.Law2_ScGeom_MindlinPhys_Mindlin()
+        self.iloop = w.InteractionLoop(
+            [self.ig2, w.Ig2_Wall_Sphere_ScGeom(), w.Ig2_Facet_Sphere_ScGeom()],
+            [ip2_coh, self.ip2_mindlin], [self.law_coh, self.law_mindlin], label="contacts")
+        self.collider = w.InsertionSortCollider([self.bo1, w.Bo1_Wall_Aabb(), w.Bo1_Facet_Aabb()], label="collider")
+        self.resetter = w.ForceResetter(label="force_reset")
+
+    def engines(self) -> list:
+        return [self.resetter, self.collider, self.iloop]
+
+    def after_bonding(self) -> None:
+        """After step 0: new contacts become Hertz-Mindlin, detection back to touching."""
+        self.iloop.physDispatcher.functors = [self.ip2_mindlin]
+        self.ig2.interactionDetectionFactor = 1.0
+        self.bo1.aabbEnlargeFactor = 1.0
+        self.ice_mat.young = self.cfg.contact.young
+        self.ice_mat.poisson = self.cfg.contact.poisson
+
+    def relink(self, by_label: dict) -> None:
+        self.resetter = by_label["force_reset"]
+        self.collider = by_label["collider"]
+        self.iloop = by_label["contacts"]
+        self.bo1 = self.collider.boundDispatcher.functors[0]
+        self.ig2 = self.iloop.geomDispatcher.functors[0]
+        self.ip2_mindlin = self.iloop.physDispatcher.functors[0]
+        self.law_coh, self.law_mindlin = self.iloop.lawDispatcher.functors[:2]
+        mats = {m.label: m for m in self.sim.O.materials}
+        self.ice_mat, self.bed_mat = mats["ice"], mats["bed"]
+
+    def info(self) -> list[EngineInfo]:
+        return [EngineInfo("force_reset", "ForceResetter", 1, "clears the forces of the previous step"),
+                EngineInfo("collider", "InsertionSortCollider", 1, "finds touching pairs (sphere, wall and facet bounds)"),
+                EngineInfo("contacts", "InteractionLoop", 1,
+                           "beam bonds (CohFrictPhys, moment law: stretch, shear, bending, torsion; pure-tension "
+                           "breakage at eps_c once fracture is on) and Hertz-Mindlin contacts of touching unbonded "
+                           "pairs and the bed")]

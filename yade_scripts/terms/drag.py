@@ -1,0 +1,131 @@
+"""Position-zoned linear drag on absolute velocity (seed eq. S1, C; section 1.2).
+
+C = C_air above sea level, C_water below, the bed value
+``drag.friction_scale`` x friction(x, y) x d^2 within ``drag.bed_zone`` of the
+bed, with linear transitions over one particle size at the waterline and
+``drag.bed_transition`` above the bed zone (:class:`glacier_setup.physics.DragProfile`).
+YADE's ``LinearDragEngine`` applies F = -6 pi nu r v to a list of bodies, so
+the particles are binned into coefficient levels (the two transition weights
+rounded to 1/``drag.levels``, the bed value to a log ladder: within
+1/(2 levels) of the local jump) and one labelled engine per level present
+(``drag_000``, ``drag_001``, ...) holds its particles. The PyRunner
+``drag_zones`` re-bins every ``drag.update_interval`` steps. Particles that
+cannot translate (all of x, y, z held) get no drag.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from glacier_setup import physics as ph
+
+from .base import EngineInfo, Term, py_runner
+
+
+class Drag(Term):
+    name = "drag"
+    labels = ("drag_zones",)
+
+    def __init__(self, sim):
+        super().__init__(sim)
+        cfg, d = self.cfg, sim.pk.diameter
+        self.profile = ph.DragProfile(
+            air=cfg.drag.air * d * d, water=cfg.drag.water * d * d, sea_level=cfg.water.sea_level,
+            waterline_width=cfg.drag.waterline_width * d, bed_zone=cfg.drag.bed_zone * d,
+            bed_transition=cfg.drag.bed_transition * d, water_enabled=cfg.water.enabled,
+            has_bed=cfg.bed.kind != "none")
+        self.coef = np.full(sim.N, np.nan)
+        self.levels: dict[float, object] = {}    # coefficient (kg/s) -> LinearDragEngine
+        self.period = cfg.drag.update_interval
+        self.immobile = np.zeros(sim.N, dtype=bool)
+
+    def build(self) -> None:
+        self.engine = py_runner(self.sim.w, "drag_zones", self.period)
+
+    def level_engines(self) -> list:
+        """The LinearDragEngines, by increasing coefficient (they go before NewtonIntegrator)."""
+        return [self.levels[k] for k in sorted(self.levels)]
+
+    def relink(self, by_label: dict) -> None:
+        self.engine = by_label["drag_zones"]
+
+    def info(self) -> list[EngineInfo]:
+        return [EngineInfo("drag_zones", "PyRunner", self.period,
+                           "bins particles into drag levels from their positions (air, water, bed zone, transitions)"),
+                EngineInfo("drag_###", "LinearDragEngine", 1,
+                           f"one per drag level present (within 1/(2 x {self.cfg.drag.levels}) of each jump): "
+                           "F = -C v on absolute velocity")]
+
+    def max_coefficient(self) -> float:
+        """Largest drag coefficient any particle can get (kg/s)."""
+        cfg, d = self.cfg, self.sim.pk.diameter
+        cb = cfg.drag.friction_scale * float(np.max(self.sim.pk.geometry.friction)) * d * d \
+            if cfg.bed.kind != "none" else 0.0
+        return max(cfg.drag.air * d * d, cfg.drag.water * d * d if cfg.water.enabled else 0.0, cb)
+
+    def run(self, force: bool = False) -> None:
+        cfg, sim = self.cfg, self.sim
+        pos = sim.state.get().pos
+        x, y, z = pos[:, 0], pos[:, 1], pos[:, 2]
+        g = sim.pk.geometry
+        d = sim.pk.diameter
+        bed_z = g.sample("bed", x, y) if cfg.bed.kind != "flat" else np.full(sim.N, cfg.bed.z)
+        cbed = cfg.drag.friction_scale * g.sample("friction", x, y) * d * d
+        coef = self.profile.quantized(z, bed_z, cbed, cfg.drag.levels)
+        coef[self.immobile] = 0.0
+        if force or np.any(coef != self.coef):
+            self._assign(coef)
+
+    def _assign(self, coef: np.ndarray) -> None:
+        """Give every level's engine its particles; reuse idle engines for new levels.
+
+        Engines are only ever added, never removed: a level that empties keeps
+        its engine idle (dead) until a level needs one. An engine created while
+        the engine loop runs (inside this PyRunner) joins ``O.engines`` at the
+        next step (YADE swaps engine lists between steps), so new engines are
+        made only when no idle one is left.
+        """
+        w = self.sim.w
+        order = np.argsort(coef, kind="stable")
+        vals, starts = np.unique(coef[order], return_index=True)
+        groups = np.split(order, starts[1:])
+        wanted = {float(v): idx for v, idx in zip(vals, groups) if v > 0}
+        old = np.nan_to_num(self.coef, nan=-1.0)
+        idle = [v for v in self.levels if v not in wanted]
+        for v in idle:
+            eng = self.levels[v]
+            if not eng.dead:
+                eng.ids = []
+                eng.dead = True
+        added = False
+        for v, idx in wanted.items():
+            eng = self.levels.get(v)
+            if eng is None:
+                if idle:
+                    eng = self.levels.pop(idle.pop(0))
+                else:
+                    eng = w.LinearDragEngine(label=f"drag_{self._count():03d}")
+                    added = True
+                eng.nu = v / (6.0 * math.pi * self.sim.R)
+                eng.ids = idx.tolist()
+                self.levels[v] = eng
+            elif np.any(old[idx] != v) or len(eng.ids) != len(idx):
+                eng.ids = idx.tolist()
+            eng.dead = False
+        self.coef = coef
+        if added:
+            self.sim.assemble()
+
+    def _count(self) -> int:
+        return len(self.levels)
+
+    def state_dict(self) -> dict:
+        keys = sorted(self.levels)
+        return dict(coef=self.coef, level_values=np.array(keys, dtype=float),
+                    level_labels=np.array([self.levels[k].label for k in keys], dtype="U16"))
+
+    def load_state_dict(self, state: dict) -> None:
+        self.coef = np.array(state["coef"], dtype=float)
+        by_label = {e.label: e for e in self.sim.O.engines}
+        self.levels = {float(v): by_label[str(lab)] for v, lab in zip(state["level_values"], state["level_labels"])}

@@ -1,0 +1,135 @@
+"""The two phases of the seed's protocol (section 2.1): settle, then fracture.
+
+No bond may break before ``fracture.after_time`` (seed Table S1: 10 s): the
+lattice settles under its loads first. The PyRunner ``phase`` fires at the step whose
+state has reached after_time (within half a step; it plans its call from the
+simulated time) and then, once:
+
+* checks that the scene settled: the kinetic energy must have fallen by
+  ``run.settle_ratio`` from its peak (seed: "reduced by more than an order of
+  magnitude"), else the run stops (exit 3, "did not settle");
+* ends fast settling (``settle.mode = "fast"``: ``settle.dt_safety`` x the
+  critical step and YADE's non-viscous damping ``settle.newton`` while
+  settling), restoring the run's own step and damping;
+* enables fracture (``fracture.enabled``).
+
+With ``fracture.enabled = false`` the switch still happens at after_time when
+that lies within the run (the rest of the run is elastic, at the run's own
+step and damping); when after_time is at or beyond ``run.duration`` the whole
+run is settling.
+"""
+from __future__ import annotations
+
+from glacier_setup import physics as ph
+
+from .base import EngineInfo, Term, py_runner, schedule_in, steps_until
+
+
+class Phase(Term):
+    name = "phase"
+    labels = ("phase",)
+
+    def __init__(self, sim):
+        super().__init__(sim)
+        self.settling = True
+        self.fast = False
+        self.settle_dt = None
+        self.fracture_start_step = None
+        self.kinetic_energy_drop = None
+        self.pause_at_switch = False   # the runner asks YADE to stop right after the switch (it re-plans)
+
+    def build(self) -> None:
+        self.engine = py_runner(self.sim.w, "phase", 1)
+
+    def relink(self, by_label: dict) -> None:
+        self.engine = by_label["phase"]
+
+    def info(self) -> list[EngineInfo]:
+        cfg = self.cfg
+        what = f"settle -> fracture at t = {cfg.fracture.after_time} s"
+        if cfg.settle.mode == "fast":
+            what += (f" (fast settling before it: {cfg.settle.dt_safety} x critical step, non-viscous damping "
+                     f"{cfg.settle.newton})")
+        if cfg.run.settle_ratio > 0:
+            what += f"; checks the kinetic energy fell {cfg.run.settle_ratio:g} x from its peak"
+        return [EngineInfo("phase", "PyRunner", 0, what)]
+
+    @property
+    def switch_time(self) -> float:
+        return self.cfg.fracture.after_time
+
+    def begin(self) -> None:
+        """Put the scene in its current phase's step and damping (a new run, or after O.load)."""
+        self._set_settling(self.settling)
+        if self.settling and self.settle_dt is None:
+            self.settle_dt = self.sim.dt
+
+    def _set_settling(self, settling: bool) -> None:
+        sim, cfg = self.sim, self.cfg
+        fast = settling and cfg.settle.mode == "fast"
+        self.fast = fast
+        if fast:
+            dt = min(cfg.settle.dt_safety * sim.dt_critical,
+                     ph.drag_time_step_limit(sim.mass, sim.drag.max_coefficient()))
+            sim.newton.damping = cfg.settle.newton
+        else:
+            dt = sim.dt_run
+            sim.newton.damping = cfg.damping.newton if cfg.damping.mode == "newton" else 0.0
+        if fast:
+            sim.log(f"fast settling until fracture.after_time: dt = {dt:.4g} s, non-viscous damping "
+                    f"{cfg.settle.newton}")
+        sim.set_dt(dt)
+        sim.damping.set_active(not fast)
+
+    def due(self) -> bool:
+        """The state now has reached the switch time (within half a step) and the switch has not happened."""
+        sim = self.sim
+        return self.settling and sim.time >= self.switch_time - 0.5 * sim.dt
+
+    def run(self) -> None:
+        if self.due():
+            self.switch()
+        else:
+            self.plan()
+
+    def plan(self) -> None:
+        """Fire next at the step that reaches the switch time (see base.schedule_in)."""
+        sim = self.sim
+        schedule_in(self.engine, steps_until(sim.time, sim.dt, self.switch_time - 0.5 * sim.dt), sim.iter)
+
+    def switch(self) -> None:
+        sim, cfg = self.sim, self.cfg
+        self.kinetic_energy_drop = sim.output.kinetic_energy_drop()
+        ratio = cfg.run.settle_ratio
+        if ratio > 0 and self.kinetic_energy_drop is not None and self.kinetic_energy_drop < ratio:
+            from ..simulation import UnstableError
+
+            raise UnstableError(
+                f"the scene did not settle: kinetic energy fell only {self.kinetic_energy_drop:.3g} x from its peak "
+                f"by fracture.after_time = {cfg.fracture.after_time} s (run.settle_ratio = {ratio:g})",
+                "give more damping (damping.pair_ratio, drag) or a longer fracture.after_time; set "
+                "run.settle_ratio = 0 to skip this check", kind="did not settle")
+        self.settling = False
+        self._set_settling(False)
+        if cfg.fracture.enabled:
+            sim.breakage.enable()
+        self.fracture_start_step = sim.iter
+        self.engine.dead = True
+        if self.pause_at_switch:
+            sim.request_pause()
+
+    def state_dict(self) -> dict:
+        return dict(settling=self.settling, settle_dt=float("nan") if self.settle_dt is None else self.settle_dt,
+                    fracture_start_step=-1 if self.fracture_start_step is None else self.fracture_start_step,
+                    kinetic_energy_drop=float("nan") if self.kinetic_energy_drop is None else self.kinetic_energy_drop)
+
+    def load_state_dict(self, state: dict) -> None:
+        import math
+
+        self.settling = bool(state["settling"])
+        sd = float(state["settle_dt"])
+        self.settle_dt = None if math.isnan(sd) else sd
+        fs = int(state["fracture_start_step"])
+        self.fracture_start_step = None if fs < 0 else fs
+        kd = float(state["kinetic_energy_drop"])
+        self.kinetic_energy_drop = None if math.isnan(kd) else kd
