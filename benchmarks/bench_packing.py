@@ -1,7 +1,7 @@
 """Packing benchmark: geometry -> particles -> bonds for about a million particles.
 
 Prints the time of each stage and the peak memory; appends a row to
-benchmarks/results/packing.csv. Target (issue 2): 1e6 particles with bonds in
+benchmarks/results/packing.csv. Target: 1e6 particles with bonds in
 under 60 s and 4 GB on the 2-core machine.
 
     .venv/bin/python benchmarks/bench_packing.py [--particles 1000000] [--lattice hcp]

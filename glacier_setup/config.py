@@ -1,6 +1,6 @@
 """One validated configuration: defaults file -> scene file -> ``--set`` overrides.
 
-The flow is one-way (see the developers' guide): ``configs/defaults.toml``
+The flow is one-way (file -> validated typed config -> scene): ``configs/defaults.toml``
 holds every key with its default and unit; a scene file overrides what it
 changes; ``--set section.key=value`` overrides last. The merged mapping is
 validated once into the frozen dataclasses below. Anything wrong (unknown
@@ -196,7 +196,7 @@ class FractureCfg:
     strain_threshold: float = num("1", gt=0, lt=1)
     bending_weight: float = num("rad^-1", ge=0)
     rotation_measure: str = choice("angle", "max_component")
-    check_interval: int = num("steps", ge=1)
+    check_interval: Any = num_or_auto("steps", ge=1, integer=True)
     max_overload: float = num("1", ge=0)
 
 

@@ -3,8 +3,7 @@
 Everything here is independent of YADE so that it can be unit-tested in
 milliseconds; ``yade_scripts`` turns these numbers into YADE objects.
 SI units throughout. Sources: seed = van Dongen et al. (2020) supplement
-(eqs. S1-S3, Table S1); HiDEM = the public Fortran code; physics reference =
-``shared/docs/physics_reference.md``.
+(eqs. S1-S3, Table S1); HiDEM = the public Fortran code v2.1.1 (github joeatodd/HiDEM).
 """
 from __future__ import annotations
 
@@ -59,7 +58,7 @@ def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: st
 
     The beam has length L = d and a square section of side W = beam_width * d
     (HiDEM: W = 0.7 s, L = 1.1225 s, i.e. beam_width = 0.6236). Euler-Bernoulli
-    12-DOF frame element (HiDEM; physics reference section 2)::
+    12-DOF frame element (HiDEM v2.1.1, kmat.f; W = 0.7 SCL, L = 1.1225 SCL)::
 
         kn  = E_b A / L,  A = W^2
         ks  = 12 E_b I / L^3 = kn (W/L)^2,  I = W^4 / 12
@@ -104,7 +103,7 @@ def affine_stiffness(lattice: str, kn: float, ks: float, diameter: float) -> np.
     W = 1/(2V) sum_b [ks |d eps n|^2 + (kn - ks)(d n.eps.n)^2], summing each
     bond once per particle and V = d^3/sqrt(2) the cell volume, hence
     C_ijkl = d^2/V sum_b [(kn-ks) n_i n_j n_k n_l + ks sym(delta_ik n_j n_l)]
-    (physics reference section 3.2). Rotations play no part in a uniform strain.
+    (affine, Cauchy-Born elasticity of a bonded lattice). Rotations play no part in a uniform strain.
     """
     V = CELL_VOLUME_FACTOR * diameter ** 3
     C4 = np.zeros((3, 3, 3, 3))
@@ -158,7 +157,8 @@ def particle_mass(density: float, diameter: float) -> float:
     """m = rho V_cell = rho d^3 / sqrt(2) (kg): bulk density times the cell volume.
 
     Never from the sphere volume alone (the solid fraction is 0.7405): the
-    physics reference, section 1.
+    the seed's rho is the density of the material (mass per cell volume): with the sphere volume the ice
+    would be denser than water and sink.
     """
     return density * CELL_VOLUME_FACTOR * diameter ** 3
 
@@ -208,6 +208,17 @@ DAMPING_AUTO_KS = 1.25
 def damping_interval_auto(dt_ratio: float) -> int:
     """Pair-damping interval (steps) for a step dt = dt_ratio x critical: floor(1.25 / dt_ratio), at least 1."""
     return max(1, int(math.floor(DAMPING_AUTO_KS / dt_ratio + 1e-9)))
+
+
+def check_interval_auto(dt_ratio: float) -> int:
+    """Breakage-check interval (steps) for dt = dt_ratio x critical: floor(1 / dt_ratio), at least 1.
+
+    About one check per critical step of simulated time, the time a bond needs
+    to go from rest to its peak load in the fastest lattice mode; at
+    0.1 x critical that is the 10 steps whose median overload stays within
+    3 eps_c on the demo (docs/performance.md).
+    """
+    return max(1, int(math.floor(1.0 / dt_ratio + 1e-9)))
 
 
 def pair_damping_coefficient(ratio: float, kn: float, mass: float) -> float:
@@ -316,7 +327,7 @@ class DragProfile:
         Rounding the two weights costs at most 1/(2 levels) of the local jump
         each; the bed value is rounded to the ladder (1 + 1/levels)^k (relative
         error <= 1/(2 levels)). With the default 20 levels the error is <= 2.5 %
-        of the jump, within the 5 % the issue allows.
+        of the jump (the validation allows 5 %).
         """
         s_w, s_b = self.fractions(z, bed_z)
         s_w = np.rint(s_w * levels) / levels
@@ -368,6 +379,12 @@ def rotation_vectors(q: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore", divide="ignore"):
         factor = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 2.0) * sign
     return v * factor[:, None]
+
+
+def rotation_angles(q: np.ndarray) -> np.ndarray:
+    """Rotation angle (rad, in [0, pi]) of each unit quaternion (w, x, y, z): 2 atan2(|v|, |w|)."""
+    v = q[:, 1:]
+    return 2.0 * np.arctan2(np.sqrt(np.einsum("ij,ij->i", v, v)), np.abs(q[:, 0]))
 
 
 def relative_rotation(q: np.ndarray, pairs: np.ndarray, measure: str = "angle") -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Closed-form results the simulator is checked against (physics_reference.md, section 3).
+"""Closed-form results the simulator is checked against (textbook mechanics and lattice theory).
 
 Only textbook formulas live here (no simulation): the validation tests and
 ``docs/validation.md`` compare YADE runs with these numbers. SI units.
@@ -90,7 +90,8 @@ def edge_crack_factor(a_over_w: float) -> float:
 
 
 def hidem_toughness(beam_modulus: float, eps_c: float, diameter: float, young: float) -> float:
-    """Fracture toughness K_c = sqrt(E G_c) with G_c ~ 0.76 E_b eps_c^2 s (physics reference 3.8).
+    """Fracture toughness K_c = sqrt(E G_c) with G_c ~ 0.76 E_b eps_c^2 s (one broken beam of
+    energy 1/2 kn (eps_c L)^2 per area ~ s^2 of crack; LEFM, Astrom et al. 2013).
 
     Grows as sqrt(particle size) at fixed eps_c.
     """
@@ -98,5 +99,6 @@ def hidem_toughness(beam_modulus: float, eps_c: float, diameter: float, young: f
 
 
 def critical_overhang(strength: float, thickness: float, rho: float, g: float) -> float:
-    """Longest self-supporting overhang sqrt(sigma_c h / (3 rho g)) (m) (physics reference 3.4)."""
+    """Longest self-supporting overhang sqrt(sigma_c h / (3 rho g)) (m): root stress 3 rho g L^2 / h of a
+    cantilever under its own weight (Euler-Bernoulli) equal to sigma_c."""
     return math.sqrt(strength * thickness / (3 * rho * g))

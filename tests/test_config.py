@@ -94,7 +94,7 @@ def test_bool_must_be_bool():
 
 
 def test_integer_keys_reject_fractions():
-    assert "must be an integer" in errors_of("fracture.check_interval=2.5")
+    assert 'must be "auto" or an integer number of steps' in errors_of("fracture.check_interval=2.5")
 
 
 def test_dt_accepts_auto_or_positive_number():

@@ -25,8 +25,11 @@ def test_terminus_dimensions(make_config):
     np.testing.assert_allclose(g.surface[0, 0] - g.surface[0, -1], 0.02 * 300)
     p = build_packing(cfg)
     assert p.positions[:, 0].max() <= 300 - 5 + 1e-9
-    # near flotation: 250 m of ice in 225 m of water
-    assert 225 / 250 * 1030 / 930 == pytest.approx(0.997, abs=1e-3)
+    # near flotation: the front's ice column (surface - bed) in its water depth (sea level - bed) is within 1 %
+    # of floating, rho_w x depth / (rho_i x thickness) = 1030 x 225 / (930 x 250) = 0.997
+    thick = float(g.surface[0, front][0] - g.bed[0, front][0])
+    depth = float(cfg.water.sea_level - g.bed[0, front][0])
+    assert cfg.water.density * depth / (cfg.ice.density * thick) == pytest.approx(0.997, abs=1e-3)
 
 
 def boundary_area(L, W, H):

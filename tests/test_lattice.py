@@ -108,8 +108,8 @@ def test_particle_sets(make_config):
     assert np.array_equal(p.sets["bed_layer"], np.isclose(z, 1.0))
 
 
-def test_affine_moduli_match_the_physics_reference_table():
-    """physics_reference.md section 3.2 (E in units of kn/d)."""
+def test_affine_moduli_match_the_lattice_theory_table():
+    """Affine (Cauchy-Born) moduli of bonded close-packed lattices, E in units of kn/d (tabulated values)."""
     ref = {("hcp", 0.0): (1.515, 1.697, 0.29, 0.20), ("hcp", 0.389): (2.095, 2.187, 0.15, 0.11),
            ("hcp", 0.75): (2.550, 2.583, 0.06, 0.04)}
     for (lat, r), (ex, ez, nxy, nzx) in ref.items():

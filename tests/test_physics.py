@@ -23,7 +23,7 @@ E, RHO, RHO_W, G = 1.0e9, 930.0, 1030.0, 9.81
 def test_beam_stiffness_is_the_euler_bernoulli_frame_of_hidems_square_section():
     """kn = E_b A/L, ks = 12 E_b I/L^3, kr = E_b I/L, ktw = G J/L with A = W^2, I = W^4/12, J = W^4/6, G = E_b/2.
 
-    HiDEM (physics reference section 2): square section W = 0.7 s, length L = 1.1225 s, so W/L = 0.6236.
+    HiDEM v2.1.1 (kmat.f): square section W = 0.7 s, length L = 1.1225 s, so W/L = 0.6236.
     Relative tolerance 1e-12 (exact arithmetic).
     """
     d, width = 3.0, 0.7 / 1.1225
@@ -39,7 +39,7 @@ def test_beam_stiffness_is_the_euler_bernoulli_frame_of_hidems_square_section():
 def test_affine_fcc_moduli_from_the_bond_sums_along_the_cube_axes():
     """FCC with cube axes on x, y, z (HiDEM's lattice), affine strain, 6 bonds per particle of length d in a cell
     d^3/sqrt 2: C11 = sqrt 2 (kn + ks)/d, C12 = sqrt 2 (kn - ks)/(2 d), so E = (C11 - C12)(C11 + 2 C12)/(C11 + C12)
-    and nu = C12/(C11 + C12) (cubic symmetry). With W/L = 0.6236 the lattice E is 0.70 E_b (physics reference 3.2).
+    and nu = C12/(C11 + C12) (cubic symmetry). With W/L = 0.6236 the lattice E is 0.70 E_b (HiDEM's own E is the beams', E_b).
     Tolerance 1e-12 (exact sums), 1 % on the 0.70."""
     kn, ks, d = 1.0, 0.389, 1.0
     C11 = math.sqrt(2) * (kn + ks) / d
@@ -290,3 +290,20 @@ def test_breakage_load_reaches_the_threshold_at_eps_c_over_w_of_pure_bending():
     """Seed eq. S2: eps + w |dtheta| >= eps_c; pure bending breaks at dtheta = eps_c / w = 6e-3 rad (w = 0.05)."""
     load = ph.breakage_load(np.array([0.0, 1e-4]), np.array([6e-3, 4e-3]), 0.05)
     np.testing.assert_allclose(load, [3e-4, 3e-4], rtol=1e-12)
+
+
+def test_relative_rotation_never_exceeds_the_sum_of_the_particles_own_rotations():
+    """The breakage check skips bonds whose strain + w (angle_i + angle_j) stays below eps_c / 2: the geodesic
+    distance on SO(3) obeys the triangle inequality, angle(q_i^-1 q_j) <= angle(q_i) + angle(q_j), and the
+    largest component of theta_i - theta_j is at most |theta_i| + |theta_j| (2000 random pairs)."""
+    rng = np.random.default_rng(11)
+    q = rng.normal(size=(2000, 4))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    q *= rng.uniform(0.0, 0.3, size=(2000, 1))  # mostly small rotations, as in ice
+    q[:, 0] = np.sqrt(1.0 - np.einsum("ij,ij->i", q[:, 1:], q[:, 1:]))
+    pairs = np.column_stack([np.arange(0, 2000, 2), np.arange(1, 2000, 2)])
+    own = ph.rotation_angles(q)
+    np.testing.assert_allclose(own, np.linalg.norm(ph.rotation_vectors(q), axis=1), rtol=1e-12, atol=1e-15)
+    bound = own[pairs[:, 0]] + own[pairs[:, 1]]
+    for measure in ("angle", "max_component"):
+        assert np.all(ph.relative_rotation(q, pairs, measure) <= bound + 1e-12)

@@ -1,4 +1,4 @@
-"""Reliability (issue 7): bad input, numerical failure, checkpoints, crash safety, determinism."""
+"""Reliability: bad input, numerical failure, checkpoints, crash safety, determinism."""
 from __future__ import annotations
 
 import json
@@ -49,12 +49,12 @@ def wait_for(path: Path, timeout: float = 120.0):
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
-    """The uninterrupted run every restart is compared with."""
+    """The uninterrupted run every restart is compared with (its final frame, and its folder as "dir")."""
     out = tmp_path_factory.mktemp("ref") / "run"
     p = start_run(out)
     _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err
-    return final_frame(out)
+    return dict(final_frame(out), dir=out)
 
 
 # ---------------------------------------------------------------- checkpoints and resume
@@ -109,8 +109,14 @@ def test_sigterm_writes_checkpoint_and_exits(tmp_path):
 
 @pytest.mark.yade
 def test_resume_refuses_complete_or_foreign_folders(tmp_path, reference):
+    """--resume of a folder that is no run folder, or of a completed run without anything to extend: exit 2,
+    one clear line, and the completed run's files are untouched."""
     r = hidem("run", "--resume", tmp_path)
-    assert r.returncode == 2 and "not a run folder" in r.stderr
+    assert r.returncode == 2 and "not a run folder" in r.stderr and "Traceback" not in r.stderr
+    before = (reference["dir"] / "run.h5").stat().st_mtime_ns
+    r = hidem("run", "--resume", reference["dir"])
+    assert r.returncode == 2 and "already complete" in r.stderr and "Traceback" not in r.stderr
+    assert (reference["dir"] / "run.h5").stat().st_mtime_ns == before
 
 
 # ---------------------------------------------------------------- crash-safe results

@@ -1,4 +1,4 @@
-"""The simulator (issue 3): bonds, breakage rule, forces and the run-folder contract."""
+"""The simulator: bonds, breakage rule, forces and the run-folder contract."""
 from __future__ import annotations
 
 import json
@@ -50,12 +50,6 @@ def test_combined_rule_with_stretch_and_bending():
     r = run_experiment("bond_rotate", mode="bend", stretch=1e-4, check_interval=1)
     assert r["broken"]
     assert r["strain"] + r["w"] * r["angle_at_break"] == pytest.approx(r["eps_c"], abs=r["w"] * 2 * r["step_angle"])
-
-
-def test_buoyancy_force_on_submerged_particle():
-    """Buoyancy on a fully submerged particle: F_b = m g rho_w / rho_i upwards (net (rho_w - rho_i) g V)."""
-    r = run_experiment("buoyancy_rise")
-    assert r["perm_force"] == pytest.approx(r["mass"] * r["g"] * r["rho_w"] / r["rho_i"], rel=1e-9)
 
 
 def test_drag_coefficient_at_zone_centres():

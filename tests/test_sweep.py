@@ -1,4 +1,4 @@
-"""Sweeps (issues 5 and 7): Dask on loopback, resume, failure isolation, yade-batch table."""
+"""Sweeps: Dask on loopback, resume, failure isolation, yade-batch table."""
 from __future__ import annotations
 
 import csv

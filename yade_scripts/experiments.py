@@ -181,8 +181,7 @@ def uniaxial_block(lattice: str = "hcp", d: float = 1.0, size=(16, 8, 8), axis: 
     v = np.zeros(3)
     v[axis] = strain * length / (n_ramp * sim.dt)
     sim.set_velocities(hi_ids, v)
-    for _ in range(n_ramp):
-        sim.advance()
+    sim.advance(n_ramp)
     sim.set_velocities(hi_ids, np.zeros(3))
     direction = np.zeros(3)
     direction[axis] = 1.0
@@ -253,7 +252,8 @@ def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float
     """
     out = dict(d=d, footprint=footprint, layers=layers)
     h = LAYER_SPACING["hcp"] * d
-    rho_i, rho_w = 930.0, 1030.0
+    defaults = _load([])
+    rho_i, rho_w = defaults.ice.density, defaults.water.density
     fb = 1 - rho_i / rho_w
     H_eff = layers * h
     W = footprint * d
@@ -864,7 +864,7 @@ def shear_slip(scheme: str = "force", d: float = 1.0, dt_safety: float = 0.5, ra
 
 
 def rigid_rotation(form: str = "bond_rate", d: float = 1.0, size=(6, 4, 4), omega: float = 0.05,
-                   duration: float = 2.0, ratio: float = 0.05) -> dict:
+                   duration: float = 2.0, ratio: float = 0.05, interval: int = 1) -> dict:
     """A free bonded block set spinning rigidly about z (no gravity, drag or bed): is the rotation damped?
 
     No external force or torque acts: the angular momentum about the centre of
@@ -873,7 +873,7 @@ def rigid_rotation(form: str = "bond_rate", d: float = 1.0, size=(6, 4, 4), omeg
     the start.
     """
     cfg = config(f"particles.diameter={d}", "damping.mode=viscous", f"damping.pair_ratio={ratio}",
-                 f"damping.form={form}", "damping.scheme=force")
+                 f"damping.form={form}", "damping.scheme=force", f"damping.interval={interval}")
     L, W, H = (np.asarray(size, dtype=float) * d)
     pos = box_positions("hcp", d, L, W, H)
     pk = packing_from_positions(cfg, pos)

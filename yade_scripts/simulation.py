@@ -151,6 +151,7 @@ class ModelPlan:
                       self.output, self.phase]
         self.dt_run = self.choose_dt(dt)
         self.damping.resolve_period(self.dt_run / self.dt_critical)
+        self.breakage.resolve_period(self.dt_run / self.dt_critical)
 
     def choose_dt(self, dt_override: float | None = None) -> float:
         """The run's time step (s): dt_override, run.dt, or run.dt_safety x critical within the drag limit."""
@@ -372,7 +373,10 @@ class Simulation(ModelPlan):
         """
         self.state.invalidate()
         self.pause_requested = False
+        self.failure = None
         O = self.O
+        target = O.iter + int(n)
+        stopped = False
         try:
             if n <= RUN_THRESHOLD:
                 for _ in range(n):
@@ -384,15 +388,20 @@ class Simulation(ModelPlan):
                 while O.running:
                     time.sleep(0.002)
                     if stop is not None and stop():
+                        stopped = True
                         O.pause()
                 O.wait()
         except RuntimeError:
-            exc, self.failure = self.failure, None
-            if exc is not None:
-                raise exc from None
-            raise
+            pass  # YADE's report of a failing engine; the failure itself is raised below
         finally:
             self.state.invalidate()
+        # O.wait() does not re-raise an engine's exception once the loop has already stopped: look ourselves
+        exc, self.failure = self.failure, None
+        if exc is not None:
+            raise exc
+        if O.iter < target and not (stopped or self.pause_requested or (stop is not None and stop())):
+            raise RuntimeError(f"YADE's loop stopped at step {O.iter}, {target - O.iter} steps before the end of "
+                               "this advance: an engine failed (see YADE's messages above)")
 
     def request_pause(self) -> None:
         """Called by an engine: end the current advance() after this step."""

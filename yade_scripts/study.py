@@ -345,7 +345,7 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
             L.append(f"| {e['d']:g} | {e['particles'] / 1e6:.1f} M | {e['dt_label']} ({e['dt']:.2g} s) | "
                      f"{e['steps']:.3g} | {e['core_hours']:.3g} | {_fmt(e['memory_GB'], 0)} |")
         L += ["", "HiDEM's Fortran/MPI code ran its 111,719-particle test case at about 1.4 us per particle-step per "
-              "core on this machine (shared/docs/yade_notes.md); YADE's cohesive step is of the same order "
+              "core on this machine (measured with its own test case); YADE's cohesive step is of the same order "
               "(docs/performance.md), and its OpenMP parallelism stays within one node.", ""]
     L += comparison_section(data)
     doc.write_text("\n".join(L) + "\n")

@@ -36,13 +36,18 @@ class Breakage(Term):
     def __init__(self, sim):
         super().__init__(sim)
         M = sim.pk.n_bonds
-        self.period = self.cfg.fracture.check_interval
+        self.period = 1   # steps between checks; resolve_period() sets it once the run's step is known
         self.broken = np.zeros(M, dtype=bool)
         self.broken_time = np.full(M, np.nan)
         self.fracture_on = False
         self.below_at_last_check = None   # (M,) bool or None: bonds below eps_c at the previous check
         self.median_overload = 0.0        # largest median overload of >= 5 bonds broken at one check
         self.max_overload = 0.0           # largest (eps + w theta) / eps_c of a bond broken by the combined rule
+
+    def resolve_period(self, dt_ratio: float) -> None:
+        """fracture.check_interval, or for "auto" floor(1 / dt_ratio) (:func:`glacier_setup.physics.check_interval_auto`)."""
+        k = self.cfg.fracture.check_interval
+        self.period = ph.check_interval_auto(dt_ratio) if k == "auto" else int(k)
 
     def build(self) -> None:
         self.engine = py_runner(self.sim.w, "breakage", self.period, dead=True)
@@ -88,8 +93,14 @@ class Breakage(Term):
         intact = np.flatnonzero(~self.broken)
         pairs = bonds[intact]
         eps = ph.bond_strain(s.pos, pairs, sim.pk.length0[intact], sim.box)
-        rot = ph.relative_rotation(s.ori, pairs, cfg.rotation_measure)
-        load = ph.breakage_load(eps, rot, cfg.bending_weight)
+        # the relative rotation is needed only where it could matter: it never exceeds the sum of the two
+        # particles' own rotation angles, so bonds whose strain plus w x that sum stays below eps_c / 2 are
+        # neither broken nor candidates (the result is exactly that of evaluating every bond)
+        own = ph.rotation_angles(s.ori)
+        load = eps + cfg.bending_weight * (own[pairs[:, 0]] + own[pairs[:, 1]])
+        near = np.flatnonzero(load >= 0.5 * cfg.strain_threshold)
+        load[near] = ph.breakage_load(eps[near], ph.relative_rotation(s.ori, pairs[near], cfg.rotation_measure),
+                                      cfg.bending_weight)
         over = load >= cfg.strain_threshold
         cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
         # overload: bonds that were below eps_c at the previous check and are far above it now
@@ -132,11 +143,11 @@ class Breakage(Term):
                 # the integration is blowing up; say so rather than blame the check interval
                 raise UnstableError(
                     f"{len(loads)} bonds were stretched to {typical:.3g} x eps_c (median) within "
-                    f"{cfg.check_interval} steps at t = {sim.time:.6g} s (step {sim.iter})", sim.hint())
+                    f"{self.period} steps at t = {sim.time:.6g} s (step {sim.iter})", sim.hint())
             raise UnstableError(
                 f"{len(loads)} bonds were loaded to {typical:.2f} x eps_c (median) before the breakage check "
-                f"at t = {sim.time:.6g} s (step {sim.iter}): fracture.check_interval = "
-                f"{cfg.check_interval} steps is too long",
+                f"at t = {sim.time:.6g} s (step {sim.iter}): a check every {self.period} steps "
+                f"(fracture.check_interval = {cfg.check_interval}) is too long",
                 f"use a smaller fracture.check_interval (1 checks every step), or raise "
                 f"fracture.max_overload = {cfg.max_overload}", kind="bonds overloaded")
 

@@ -20,11 +20,12 @@
   HiDEM's code); it also acts on a rigidly rotating piece, whose bonded
   neighbours have v_i - v_j = w x (x_i - x_j) != 0. ``bond_rate`` damps only
   the deformation rate of each pair, like dashpots in parallel with the beam's
-  springs: the relative velocity of the two ends at the contact point,
-  v_c = (v_j - v_i) - R (w_i + w_j) x n (n from i to j), pulls i with
-  C' v_c and pushes j with -C' v_c, each with the torque R n x C' v_c about
-  its centre, and the relative spin w_j - w_i is damped with C'_rot. Both
-  vanish for any rigid motion, and linear and angular momentum are conserved.
+  springs: the relative velocity of the two ends at the pair's midpoint,
+  v_c = (v_j - v_i) - (l/2)(w_i + w_j) x n (n from i to j, l = |x_j - x_i|),
+  pulls i with C' v_c and pushes j with -C' v_c, each with the torque
+  (l/2) n x C' v_c about its centre, and the relative spin w_j - w_i is
+  damped with C'_rot. Both vanish for any rigid motion, and linear and
+  angular momentum are conserved exactly.
   Sub-steps: the Gershgorin bound of the operator (in mass-weighted form)
   is degmax (5.2 C'/m) for translations and degmax (8.2 C'/m + 2 C'_rot/I) for
   rotations (I = 0.4 m R^2).
@@ -169,9 +170,11 @@ class PairDamping(Term):
         i, j = pairs[:, 0], pairs[:, 1]
         s = sim.state.get()
         vel, ang = s.vel.copy(), s.angvel.copy()
-        m, inertia, R, N = sim.mass, sim.inertia, sim.R, sim.N
+        m, inertia, N = sim.mass, sim.inertia, sim.N
         n = ph.bond_vectors(s.pos, pairs, sim.box)
-        n /= np.sqrt(np.einsum("ij,ij->i", n, n))[:, None]
+        length = np.sqrt(np.einsum("ij,ij->i", n, n))
+        n /= length[:, None]
+        half = 0.5 * length[:, None]   # lever from each centre to the midpoint of the pair (R when touching)
         cv = self.period * sim.dt * self.c_pair
         cw = self.period * sim.dt * self.c_rot
         bound = degmax * max(5.2 * cv / m, 8.2 * cv / m + 2.0 * cw / inertia)
@@ -180,9 +183,9 @@ class PairDamping(Term):
         e0 = 0.5 * m * np.einsum("ij,ij->", vel, vel) + 0.5 * inertia * np.einsum("ij,ij->", ang, ang)
         dv, dw = np.empty_like(vel), np.empty_like(ang)
         for _ in range(nsub):
-            vc = (vel[j] - vel[i]) - R * np.cross(ang[i] + ang[j], n)   # contact-point velocity of j relative to i
-            F = (cv / nsub) * vc                                        # impulse on i; -F on j
-            T = R * np.cross(n, F)                                      # its torque about either centre
+            vc = (vel[j] - vel[i]) - half * np.cross(ang[i] + ang[j], n)   # midpoint velocity, j relative to i
+            F = (cv / nsub) * vc                                           # impulse on i; -F on j
+            T = half * np.cross(n, F)                                      # its torque about either centre
             Tw = (cw / nsub) * (ang[j] - ang[i])                        # relative spin: bending and twist rates
             for k in range(3):
                 dv[:, k] = np.bincount(i, F[:, k], N) - np.bincount(j, F[:, k], N)
