@@ -32,7 +32,6 @@ import csv
 import json
 import sys
 import time
-import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -227,7 +226,7 @@ def load_run(run_dir: Path) -> dict | None:
                    dt=float(rd.attrs["dt"]), max_overload=m.get("max_overload"),
                    median_overload=m.get("median_overload"),
                    ke_drop=m.get("kinetic_energy_drop_at_fracture"),
-                   t_sim=float(m.get("simulated_time") or 0.0), duration=float(tomllib.loads(str(rd.attrs["config"]))["run"]["duration"]))
+                   t_sim=float(m.get("simulated_time") or 0.0), duration=rd.config.run.duration)
         t_frac = float(rd.attrs.get("fracture_after_time", np.nan))
         out["t_frac"] = t_frac
         times = rd.frame_times()

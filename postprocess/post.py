@@ -15,13 +15,12 @@ re-run at any time; writes into ``DIR/post/``:
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 
 import numpy as np
 
 from . import metrics as mt
-from .runfolder import RunData, atomic_write_text
+from .runfolder import RunData, RunFolder
 
 
 def _plt():
@@ -41,18 +40,25 @@ def _label(run_dir: Path) -> str:
 # summary
 # --------------------------------------------------------------------------
 
-def summarize(rd: RunData, threshold: float = 0.01, window: float = 1.0) -> dict:
-    """Study numbers of one run (see module docstring)."""
+def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
+    """Study numbers of one run (a RunFolder or an open RunData; see module docstring)."""
+    if isinstance(run, (str, Path)):
+        run = RunFolder(run)
+    if isinstance(run, RunFolder):
+        with run.require(results=True).data() as rd:
+            return summarize(rd, threshold, window)
+    rd = run
     a = rd.attrs
+    cfg = rd.config
     s = rd.series()
     pairs = rd.pairs
     last = rd.frame(-1)
-    sea = float(a["sea_level"])
-    water = bool(a.get("water_enabled", True))
+    sea = cfg.water.sea_level
+    water = cfg.water.enabled
     strain = last["bond_strain"]
     crev = mt.crevasse_bonds(last["position"], pairs, strain, sea, threshold, water)
     broken = last["bond_broken"]
-    t_frac = float(a.get("fracture_after_time", np.nan))
+    t_frac = cfg.fracture.after_time
     m = rd.manifest
     out = dict(
         run=_label(rd.dir), status=str(a.get("status", m.get("status", "?"))), completed=bool(a["completed"]),
@@ -110,7 +116,7 @@ def plot_energy(runs: list[RunData], path: Path, labels=None) -> None:
         line, = ax.semilogy(s["time"], ke, lw=1.6, label=f"{lab}")
         if ax2 is not None:
             ax2.plot(s["time"], s["broken_bonds"], color="0.35", lw=1.0, ls="--", label="broken bonds")
-    t_frac = float(runs[0].attrs.get("fracture_after_time", np.nan))
+    t_frac = runs[0].config.fracture.after_time
     if np.isfinite(t_frac):
         ax.axvline(t_frac, color="crimson", lw=1.0, ls=":")
         ax.text(t_frac, 0.98, " fracture on", color="crimson", transform=ax.get_xaxis_transform(), va="top")
@@ -154,8 +160,8 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
     last = rd.frame(-1)
     pos, strain, broken = last["position"], last["bond_strain"], last["bond_broken"]
     pairs = rd.pairs
-    sea = float(a["sea_level"])
-    water = bool(a.get("water_enabled", True))
+    sea = rd.config.water.sea_level
+    water = rd.config.water.enabled
     crev = mt.crevasse_bonds(pos, pairs, strain, sea, threshold, water)
     own = ax is None
     if own:
@@ -238,12 +244,10 @@ def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=N
 
 def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: bool = True) -> Path:
     """Write DIR/post/ (figures, VTK, summary.json); returns that folder."""
-    run_dir = Path(run_dir)
-    out = run_dir / "post"
+    folder = RunFolder(run_dir).require(results=True)
+    out = folder.path / "post"
     out.mkdir(exist_ok=True)
-    with RunData(run_dir) as rd:
-        if not rd.frame_names():
-            raise FileNotFoundError(f"{run_dir}: run.h5 has no frames yet")
+    with folder.data() as rd:
         plot_energy([rd], out / "energy.png")
         plot_crevasses(rd, out / "crevasse_map.png", threshold)
         plot_velocity(rd, out / "velocity_map.png", window)
@@ -252,7 +256,7 @@ def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: b
             from .vtk import write_vtk
 
             write_vtk(rd, out / "vtk")
-    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2))
+    folder.write_summary(summary)
     return out
 
 
@@ -261,7 +265,7 @@ def compare_runs(run_dirs: list[Path], out: Path, labels=None, threshold: float 
     plt = _plt()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    runs = [RunData(d) for d in run_dirs]
+    runs = [RunFolder(d).require(results=True).data() for d in run_dirs]
     try:
         labels = labels or [_label(r.dir) for r in runs]
         plot_energy(runs, out / "energy_compare.png", labels)

@@ -204,6 +204,153 @@ class RunWriter:
 # Reading
 # --------------------------------------------------------------------------
 
+class FolderError(ValueError):
+    """A folder that is not a usable run folder (missing, empty, foreign, incomplete); one line, exit 2."""
+
+
+def write_pid(run_dir: Path) -> None:
+    """Mark the folder as being run by this process (see run_alive)."""
+    atomic_write_text(Path(run_dir) / ".pid", f"{os.getpid()}\n")
+
+
+def run_alive(run_dir: Path) -> bool:
+    """True if another live process is running this folder right now (its ``.pid``)."""
+    try:
+        pid = int((Path(run_dir) / ".pid").read_text().strip())
+    except (OSError, ValueError):
+        return False
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:  # a recycled pid belongs to another program: only count hidem/python processes
+        cmd = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+        return "yade_scripts" in cmd or "hidem" in cmd or "batch.py" in cmd
+    except OSError:
+        return True
+
+
+class RunFolder:
+    """One run folder, as every tool reads it: config, manifest, status, results, summary.
+
+    ``config`` is the validated :class:`~glacier_setup.config.Config` of
+    ``config.resolved.toml`` (no tool re-reads the TOML or re-encodes
+    defaults); ``status`` is the manifest's, except that a run whose manifest
+    still says "building"/"running" while no process runs it is "died";
+    ``data()`` opens ``run.h5`` (:class:`RunData`); ``summary`` is
+    ``post/summary.json`` (written by ``hidem post`` and by sweeps).
+    Problems are :class:`FolderError` with one clear line.
+    """
+
+    SUMMARY = Path("post") / "summary.json"
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self._manifest = None
+        self._config = None
+
+    def __repr__(self) -> str:
+        return f"RunFolder({str(self.path)!r})"
+
+    # ---- what kind of folder
+    def require(self, results: bool = False) -> "RunFolder":
+        """Raise FolderError unless this is a run folder (with readable results if ``results``)."""
+        p = self.path
+        if not p.exists():
+            raise FolderError(f"{p}: no such folder")
+        if not p.is_dir():
+            raise FolderError(f"{p}: not a folder")
+        if not any(p.iterdir()):
+            raise FolderError(f"{p}: empty folder, not a run folder")
+        if not (p / "manifest.json").is_file():
+            raise FolderError(f"{p}: not a run folder (no manifest.json)")
+        self.manifest  # noqa: B018  (readable JSON)
+        if results:
+            if not (p / "run.h5").is_file():
+                raise FolderError(f"{p}: the run has written no results yet (no run.h5; status {self.status!r})")
+            try:
+                with self.data() as rd:
+                    if not rd.frame_names():
+                        raise FolderError(f"{p}: run.h5 has no frames yet (status {self.status!r})")
+            except OSError as exc:
+                raise FolderError(f"{p}: run.h5 cannot be read ({exc})") from None
+        return self
+
+    @property
+    def manifest(self) -> dict:
+        if self._manifest is None:
+            try:
+                self._manifest = read_manifest(self.path)
+            except FileNotFoundError:
+                raise FolderError(f"{self.path}: not a run folder (no manifest.json)") from None
+            except (OSError, ValueError) as exc:
+                raise FolderError(f"{self.path}: manifest.json cannot be read ({exc})") from None
+        return self._manifest
+
+    def reload(self) -> "RunFolder":
+        self._manifest = None
+        return self
+
+    @property
+    def config(self):
+        """The run's validated configuration (raises FolderError if config.resolved.toml is missing or invalid)."""
+        if self._config is None:
+            from glacier_setup.config import ConfigError, load_config
+
+            path = self.path / "config.resolved.toml"
+            if not path.is_file():
+                raise FolderError(f"{self.path}: no config.resolved.toml (not a run folder of this program)")
+            try:
+                self._config = load_config(path)
+            except ConfigError as exc:
+                raise FolderError(f"{self.path}: its configuration is not valid for this version: "
+                                  f"{exc.errors[0]}") from None
+        return self._config
+
+    @property
+    def alive(self) -> bool:
+        return run_alive(self.path)
+
+    @property
+    def status(self) -> str:
+        """completed | failed | interrupted | running | building | died (nobody runs it, it did not finish)."""
+        st = str(self.manifest.get("status", "unknown"))
+        if st in ("running", "building") and not self.alive:
+            return "died"
+        return st
+
+    @property
+    def completed(self) -> bool:
+        return bool(self.manifest.get("completed"))
+
+    @property
+    def has_checkpoint(self) -> bool:
+        return (self.path / "checkpoint.json").is_file()
+
+    def data(self) -> "RunData":
+        return RunData(self.path)
+
+    @property
+    def summary_path(self) -> Path:
+        return self.path / self.SUMMARY
+
+    @property
+    def summary(self) -> dict | None:
+        try:
+            return json.loads(self.summary_path.read_text())
+        except (OSError, ValueError):
+            return None
+
+    def write_summary(self, summary: dict) -> Path:
+        self.summary_path.parent.mkdir(exist_ok=True)
+        atomic_write_text(self.summary_path, json.dumps(summary, indent=2))
+        return self.summary_path
+
+
 class RunData:
     """Read access to a run folder (run.h5 + manifest), linked or consolidated.
 
@@ -214,6 +361,7 @@ class RunData:
         import h5py
 
         self.dir = Path(run_dir)
+        self._config = None
         path = self.dir / "run.h5"
         if not path.exists():
             raise FileNotFoundError(f"{self.dir}: no run.h5 (is this a run folder?)")
@@ -235,6 +383,13 @@ class RunData:
     @property
     def attrs(self) -> dict:
         return dict(self.h5.attrs)
+
+    @property
+    def config(self):
+        """The run's validated configuration (see RunFolder.config)."""
+        if self._config is None:
+            self._config = RunFolder(self.dir).config
+        return self._config
 
     def _bonds(self, name):
         return self.h5["bonds"][name][()]

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from glacier_setup import physics as ph
-from glacier_setup.lattice import LAYER_SPACING, neighbour_vectors
+from glacier_setup.lattice import neighbour_vectors
 
 E, RHO, RHO_W, G = 1.0e9, 930.0, 1030.0, 9.81
 

@@ -82,7 +82,7 @@ def test_two_point_sweep_through_a_loopback_dask_scheduler(tmp_path, dask_cluste
         assert r["status"] == "completed"
         assert float(r["wall_time_s"]) > 0 and r["broken_percent"] != ""
         m = json.loads((out / rid / "manifest.json").read_text())
-        assert m["completed"] and (out / rid / "summary.json").exists()
+        assert m["completed"] and (out / rid / "post" / "summary.json").exists()  # the one summary location
     d2 = json.loads((out / "diameter=2.5" / "manifest.json").read_text())
     assert "particles.diameter" in (out / "configs" / "diameter=2.5.toml").read_text() or d2
 

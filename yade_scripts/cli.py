@@ -23,10 +23,12 @@ def _input_errors():
     from glacier_setup.config import ConfigError
     from glacier_setup.geometry import GeometryError
     from glacier_setup.gridio import GridError
+    from postprocess.runfolder import FolderError
 
+    from .checkpoint import CheckpointError
     from .runner import RunError
 
-    return ConfigError, GeometryError, GridError, RunError
+    return ConfigError, GeometryError, GridError, RunError, FolderError, CheckpointError
 
 
 def _fail(exc) -> int:

@@ -475,8 +475,8 @@ def energy(d: float = 1.0, span: int = 24, width: int = 4, depth: int = 4, mode:
     x = pos[:, 0]
     pk = packing_from_positions(cfg, pos, fixed=x < x.min() + 1.5 * d)
     sim = _sim(cfg, pk, track_energy=True)
-    O = sim.O
     z0 = sim.state.get()["pos"][:, 2].copy()
+    O = sim.O
     e_start = dict(O.energy.items())
     sim.advance(steps)
     s = sim.state.get()
@@ -499,7 +499,6 @@ def hertz(d: float = 1.0, speed: float = 0.01, max_overlap: float = 0.01, restit
     pos = np.array([[0.0, 0.0, 0.0], [d + gap, 0.0, 0.0]])
     pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.block([0], "xyzXYZ")
     sim.block([1], "xyzXYZ")
     sim.set_velocities([1], (-speed, 0, 0))
@@ -523,7 +522,6 @@ def collision(d: float = 1.0, restitution: float = 0.5, impact_speed: float = 0.
     pos = np.array([[0.0, 0.0, 0.0], [d + 0.02 * d, 0.0, 0.0]])
     pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.block([0], "xyzXYZ")
     sim.set_velocities([1], (-impact_speed, 0, 0))
     touched = False
@@ -592,7 +590,6 @@ def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, 
     pos = np.column_stack([3 * d * np.arange(n), np.zeros(n), z])  # far apart: no contacts
     pk = packing_from_positions(cfg, pos, bonds=np.zeros((0, 2), np.int64))
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.update_zones()
     v = 1e-3
     sim.set_velocities(range(n), (v, 0, 0))
@@ -612,7 +609,6 @@ def bond_pull(d: float = 1.0, rate: float = 1e-3, check_interval: int = 10) -> d
     pos = np.array([[0.0, 0.0, 0.0], [d, 0.0, 0.0]])
     pk = packing_from_positions(cfg, pos)
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.block([0], "xyzXYZ")
     sim.block([1], "xyzXYZ")
     sim.enable_fracture()
@@ -637,7 +633,6 @@ def bond_rotate(d: float = 1.0, omega: float = 0.05, mode: str = "bend", check_i
     # strain measured from the touching length: the bond starts stretched by ``stretch``
     pk = packing_from_positions(cfg, pos, bonds=np.array([[0, 1]]), length0=np.array([d]))
     sim = _sim(cfg, pk)
-    O = sim.O
     sim.block([0], "xyzXYZ")
     sim.block([1], "xyzXYZ")
     sim.enable_fracture()
@@ -686,7 +681,6 @@ def notched_plate(d: float = 1.0, length: float = 32.0, height: float = 16.0, no
     i, j = pk.bonds[:, 0], pk.bonds[:, 1]
     crosses = ((x[i] - xc) * (x[j] - xc) < 0) & (np.minimum(z[i], z[j]) > ztop - notch)
     sim = _sim(cfg, pk, periodic_cell=box)
-    O = sim.O
     sim.cut_bonds(crosses)
     lo = np.flatnonzero(x < x.min() + 0.75 * d)
     hi = np.flatnonzero(x > x.max() - 0.75 * d)

@@ -44,7 +44,7 @@ from glacier_setup import physics as ph
 from glacier_setup.config import Config, ConfigError, load_config
 from glacier_setup.geometry import GeometryError
 from glacier_setup.packing import Packing, build_packing
-from postprocess.runfolder import RunWriter, atomic_write_text, read_manifest, write_manifest
+from postprocess.runfolder import RunWriter, atomic_write_text, read_manifest, run_alive, write_manifest, write_pid
 
 EXIT_OK, EXIT_INPUT, EXIT_UNSTABLE = 0, 2, 3
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -454,32 +454,6 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
     run.update_manifest(status="running", completed=False)
     log.info(f"resumed from {meta['latest']} at t = {sim.time:.4g} s (step {sim.iter})")
     return run.loop()
-
-
-def write_pid(run_dir: Path) -> None:
-    """Mark the folder as being run by this process (see run_alive)."""
-    atomic_write_text(run_dir / ".pid", f"{os.getpid()}\n")
-
-
-def run_alive(run_dir: Path) -> bool:
-    """True if another live process is running this folder right now."""
-    try:
-        pid = int((Path(run_dir) / ".pid").read_text().strip())
-    except (OSError, ValueError):
-        return False
-    if pid == os.getpid():
-        return False
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    try:  # a recycled pid belongs to another program: only count hidem/python processes
-        cmd = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
-        return "yade_scripts" in cmd or "hidem" in cmd or "batch.py" in cmd
-    except OSError:
-        return True
 
 
 def _existing_frames(run_dir: Path):

@@ -17,7 +17,6 @@ compared side by side, and the report collects the figures and numbers.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import shutil
 import sys
@@ -53,6 +52,7 @@ def post_all(runs: Path, doc_dir: Path) -> dict:
     """Post-process every completed run and compare each experiment's runs; copy the side-by-side figures
     to doc_dir (each run's own figures stay in its folder, runs/study/<experiment>/<run>/post/)."""
     from postprocess.post import compare_runs, post_run
+    from postprocess.runfolder import RunFolder
 
     out = {}
     doc_dir.mkdir(parents=True, exist_ok=True)
@@ -61,9 +61,10 @@ def post_all(runs: Path, doc_dir: Path) -> dict:
         dirs = [runs / name / r["run_id"] for r in rows]
         summaries = {}
         for r, d in zip(rows, dirs):
-            if not (d / "post" / "summary.json").exists():
+            folder = RunFolder(d)
+            if folder.summary is None:
                 post_run(d, vtk=False)
-            summaries[r["run_id"]] = json.loads((d / "post" / "summary.json").read_text())
+            summaries[r["run_id"]] = folder.summary
         if len(dirs) >= 2:
             cmp_dir = compare_runs(dirs, runs / name / "compare", labels=[r["run_id"] for r in rows])
             for fig in ("energy_compare.png", "crevasse_compare.png", "velocity_compare.png"):

@@ -182,7 +182,7 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
         status = "restart"  # the folder holds a run of another configuration: run this one afresh
     if status == "completed":
         return dict(status="completed", exit_code=0, skipped=True, error="", elapsed_s=0.0)
-    from .runner import run_alive
+    from postprocess.runfolder import RunFolder, run_alive
 
     if run_alive(run_dir):
         return dict(status="running elsewhere", exit_code="", skipped=True, error="another process runs it now",
@@ -199,12 +199,13 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
         code, err = -1, str(exc)
     row = dict(exit_code=code, skipped=False, elapsed_s=time.time() - t0,
                error=" | ".join(err.strip().splitlines()[-3:]) if code != 0 else "")
-    row["status"] = _manifest_status(manifest) if manifest.exists() else ("failed" if code else "unknown")
-    if code != 0 and row["status"] in ("running", "building", "unknown"):
+    folder = RunFolder(run_dir)
+    row["status"] = _folder_status(folder) if manifest.exists() else ("failed" if code else "unknown")
+    if code != 0 and row["status"] in ("running", "building", "unknown", "died"):
         row["status"] = "failed"  # the process died without saying why (killed?)
     if code != 0 and manifest.exists():
         try:
-            fail = json.loads(manifest.read_text()).get("failure")
+            fail = folder.manifest.get("failure")
         except ValueError:
             fail = None
         if fail:
@@ -214,44 +215,44 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
     if code == 0 and row["status"] == "completed":
         try:
             from postprocess.post import summarize
-            from postprocess.runfolder import RunData
 
-            with RunData(run_dir) as rd:
-                summary = summarize(rd)
-            atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=2))
+            folder.write_summary(summarize(folder))
         except Exception as exc:  # the run itself is fine; the row says what went wrong
             row["error"] = f"post-processing failed: {exc}"
     return row
 
 
 def _same_config(config_file: str, run_dir: Path) -> bool:
-    """True if the run folder was made from the same resolved configuration."""
+    """True if the run folder was made from the same configuration (compared as validated Configs)."""
+    from glacier_setup.config import ConfigError, load_config
+    from postprocess.runfolder import RunFolder
+
     try:
-        a = tomllib.loads(Path(config_file).read_text())
-        b = tomllib.loads((run_dir / "config.resolved.toml").read_text())
-    except (OSError, tomllib.TOMLDecodeError):
+        return load_config(config_file) == RunFolder(run_dir).config
+    except (ConfigError, ValueError, OSError):
         return False
-    return a == b
 
 
-def _manifest_status(path: Path) -> str:
+def _folder_status(folder) -> str:
     try:
-        return json.loads(path.read_text()).get("status", "unknown")
-    except (OSError, ValueError):
+        return folder.status
+    except ValueError:
         return "unknown"
 
 
 def _status(run_dir: Path) -> str:
-    m = run_dir / "manifest.json"
-    if not m.exists():
+    """new | completed | resumable | restart, for deciding what a sweep does with a point's folder."""
+    from postprocess.runfolder import RunFolder
+
+    folder = RunFolder(run_dir)
+    if not (run_dir / "manifest.json").exists():
         return "new"
     try:
-        man = json.loads(m.read_text())
+        if folder.completed:
+            return "completed"
     except ValueError:
         return "new"
-    if man.get("completed"):
-        return "completed"
-    if (run_dir / "checkpoint.json").exists():
+    if folder.has_checkpoint:
         return "resumable"
     return "restart"
 
@@ -270,14 +271,12 @@ def _row(point: dict, result: dict, run_dir: Path) -> dict:
     row.update({k: json.dumps(v) if isinstance(v, list) else v for k, v in point["params"].items()})
     row.update(status=result.get("status", "pending"), exit_code=result.get("exit_code", ""),
                error=result.get("error", ""), skipped=result.get("skipped", ""))
-    summ = run_dir / "summary.json"
-    if summ.exists():
-        try:
-            s = json.loads(summ.read_text())
-            for k in METRICS:
-                row[k] = s.get(k, "")
-        except ValueError:
-            pass
+    from postprocess.runfolder import RunFolder
+
+    s = RunFolder(run_dir).summary
+    if s:
+        for k in METRICS:
+            row[k] = s.get(k, "")
     return row
 
 
