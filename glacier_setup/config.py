@@ -23,6 +23,8 @@ from pathlib import Path
 from typing import Any
 
 DEFAULTS_PATH = Path(__file__).resolve().parent.parent / "configs" / "defaults.toml"
+#: HiDEM's nearest-neighbour distance over its Scale, 2^(1/6) (v2.1.1 wave2.f90: LNN = 1.1225 SCL)
+HIDEM_SCALE_TO_DIAMETER = 2.0 ** (1.0 / 6.0)
 
 
 class ConfigError(ValueError):
@@ -114,6 +116,8 @@ class GridCfg:
     bed_file: str = text()
     friction_file: str = text()
     crop: tuple = num_list("m", length=(0, 4))
+    flow_along: str = choice("x", "y")
+    strict_domain: bool = flag()
 
 
 @dataclass(frozen=True)
@@ -124,6 +128,7 @@ class SmoothingCfg:
 @dataclass(frozen=True)
 class ParticlesCfg:
     diameter: float = num("m", gt=0)
+    size_convention: str = choice("diameter", "hidem_scale")
     lattice: str = choice("hcp", "fcc")
     min_layers: int = num("layers", ge=1)
 
@@ -132,11 +137,14 @@ class ParticlesCfg:
 class IceCfg:
     density: float = num("kg m^-3", gt=0)
     young: float = num("Pa", gt=0)
+    modulus_of: str = choice("lattice", "beam")
 
 
 @dataclass(frozen=True)
 class BondsCfg:
     beam_width: float = num("1", gt=0, le=2)
+    porosity: float = num("1", ge=0, lt=1)
+    weak_young: float = num("Pa", ge=0)
 
 
 @dataclass(frozen=True)
@@ -180,6 +188,7 @@ class DragCfg:
     bed_transition: float = num("d", gt=0)
     levels: int = num("1", ge=1, le=1000)
     update_interval: int = num("steps", ge=1)
+    rotational: bool = flag()
 
 
 @dataclass(frozen=True)
@@ -193,6 +202,7 @@ class BedCfg:
 class FractureCfg:
     enabled: bool = flag()
     after_time: float = num("s", ge=0)
+    rule: str = choice("seed", "hidem_v2")
     strain_threshold: float = num("1", gt=0, lt=1)
     bending_weight: float = num("rad^-1", ge=0)
     rotation_measure: str = choice("angle", "max_component")
@@ -259,6 +269,23 @@ class Config:
     output: OutputCfg
 
     # ---- derived helpers -------------------------------------------------
+    @property
+    def sphere_diameter(self) -> float:
+        """m, diameter of the spheres = the lattice's nearest-neighbour distance d.
+
+        particles.diameter itself with size_convention = "diameter"; with
+        "hidem_scale" particles.diameter is HiDEM's Scale s and d = 2^(1/6) s
+        = 1.1225 s (HiDEM v2.1.1, wave2.f90: LNN = 1.1225 SCL), which makes the
+        particle mass rho d^3 / sqrt 2 = rho s^3, HiDEM's MN.
+        """
+        d = self.particles.diameter
+        return d * HIDEM_SCALE_TO_DIAMETER if self.particles.size_convention == "hidem_scale" else d
+
+    @property
+    def hidem_scale(self) -> float:
+        """m, the same particles in HiDEM's convention: Scale s = d / 2^(1/6)."""
+        return self.sphere_diameter / HIDEM_SCALE_TO_DIAMETER
+
     @property
     def series_interval(self) -> float:
         """s, sampling interval of /series (run.series_interval or output_interval/10)."""
@@ -567,6 +594,11 @@ def consistency_errors(cfg: Config, origins: dict | None = None) -> list[str]:
             e.append(f"terminus.groove_width = {t.groove_width} m exceeds terminus.groove_spacing = {t.groove_spacing} m")
     if cfg.boundary.fix_upstream >= _domain_length(cfg):
         e.append(f"boundary.fix_upstream = {cfg.boundary.fix_upstream} m fixes the whole domain (length {_domain_length(cfg)} m)")
+    if cfg.drag.rotational and cfg.damping.mode != "viscous":
+        e.append(f"drag.rotational = true needs damping.mode = \"viscous\" (the pair-damping engine applies it), "
+                 f"not {cfg.damping.mode!r}")
+    if cfg.bonds.porosity > 0 and cfg.bonds.weak_young >= cfg.ice.young:
+        e.append(f"bonds.weak_young = {cfg.bonds.weak_young:g} Pa is not weaker than ice.young = {cfg.ice.young:g} Pa")
     if cfg.damping.mode == "viscous" and cfg.damping.pair_ratio > 1.0:
         e.append(f"damping.pair_ratio = {cfg.damping.pair_ratio} is overdamped (> 1); the seed asks for slightly underdamped pairs")
     return e

@@ -73,6 +73,8 @@ class Geometry:
     front_x: float | None = None
     kind: str = "block"
     source: str = ""
+    notes: list = field(default_factory=list)   # things a user should know (printed by check, logged by run)
+    strict: bool = False   # fill only cells whose four nodes have ice (HiDEM's Strict Domain Interpolation)
 
     # extents of the modelled window (particles lie within half a diameter of these)
     @property
@@ -184,10 +186,27 @@ def grid_geometry(cfg: Config) -> Geometry:
     friction = f.get("friction", np.full_like(f["surface"], cfg.bed.friction))
     mask = f.get("mask")
     mask = np.ones_like(f["surface"], dtype=bool) if mask is None else (np.nan_to_num(mask) != 0)
-    geom = Geometry(grid.x, grid.y, f["surface"], base, bed, friction, mask, kind="grid", source=grid.source)
+    geom = Geometry(grid.x, grid.y, f["surface"], base, bed, friction, mask, kind="grid", source=grid.source,
+                    notes=list(grid.notes))
     if g.crop:
         geom = crop(geom, *g.crop)
+    if g.flow_along == "y":
+        geom = turn_flow_to_x(geom)
+    geom.strict = g.strict_domain
     return geom
+
+
+def turn_flow_to_x(geom: Geometry) -> Geometry:
+    """Turn a grid whose flow runs along +y (HiDEM's files) so that it runs along +x (this model's frame).
+
+    A rotation by -90 degrees about z (handedness kept): x' = y, y' = -x. The
+    grid's fields are transposed and flipped to match; z is unchanged.
+    """
+    def turn(a):
+        return np.ascontiguousarray(a.T[::-1, :])
+
+    return Geometry(geom.y.copy(), -geom.x[::-1].copy(), turn(geom.surface), turn(geom.base), turn(geom.bed),
+                    turn(geom.friction), turn(geom.mask), geom.notches, None, geom.kind, geom.source, geom.notes)
 
 
 def crop(geom: Geometry, x0: float, x1: float, y0: float, y1: float) -> Geometry:
@@ -201,7 +220,7 @@ def crop(geom: Geometry, x0: float, x1: float, y0: float, y1: float) -> Geometry
                             f"x {geom.x[0]:g}..{geom.x[-1]:g}, y {geom.y[0]:g}..{geom.y[-1]:g}")
     sel = np.ix_(iy, ix)
     return Geometry(geom.x[ix], geom.y[iy], geom.surface[sel], geom.base[sel], geom.bed[sel],
-                    geom.friction[sel], geom.mask[sel], geom.notches, geom.front_x, geom.kind, geom.source)
+                    geom.friction[sel], geom.mask[sel], geom.notches, geom.front_x, geom.kind, geom.source, geom.notes)
 
 
 def median_smooth(field2d: np.ndarray, kernel: int) -> np.ndarray:
@@ -224,7 +243,7 @@ def build_geometry(cfg: Config) -> Geometry:
         geom = grid_geometry(cfg)
     if cfg.smoothing.surface_kernel > 1:
         geom.surface = median_smooth(geom.surface, cfg.smoothing.surface_kernel)
-    check_geometry(geom, cfg.particles.diameter)
+    check_geometry(geom, cfg.sphere_diameter)
     return geom
 
 
@@ -254,5 +273,5 @@ def check_geometry(geom: Geometry, d: float) -> None:
     if not np.any(thick > 0):
         raise GeometryError(f"{src}: zero ice thickness everywhere: no ice to model")
     if thick.max() < d:
-        raise GeometryError(f"{src}: particles.diameter = {d} m is larger than the thickest ice "
+        raise GeometryError(f"{src}: the particles ({d:.4g} m across) are larger than the thickest ice "
                             f"({thick.max():.3g} m): no particle fits")

@@ -58,6 +58,7 @@ class Grid:
     y: np.ndarray
     fields: dict = field(default_factory=dict)
     source: str = ""
+    notes: list = field(default_factory=list)   # things a user should know about the file (printed and logged)
 
     @property
     def spacing(self) -> tuple[float, float]:
@@ -103,9 +104,16 @@ def _orient(grid: Grid) -> Grid:
 # --------------------------------------------------------------------------
 
 def read_hidem(path: str | Path) -> Grid:
-    """Read HiDEM's ``x y surf base bed friction [mask]`` text geometry file."""
+    """Read HiDEM's ``x y surf base bed friction [mask]`` text geometry file.
+
+    HiDEM v2.1.1 (wave2.f90) reads the number of rows from the first line
+    (``READ(400,*) NM2``) and then that many rows. A first line holding one
+    integer is taken as that count and checked against the rows that follow;
+    a file without it (rows only, ``#`` comments allowed) is read too.
+    """
     path = Path(path)
     src = str(path)
+    count = None
     try:
         with open(path, "r", encoding="utf-8", errors="strict") as fh:
             rows = []
@@ -119,6 +127,10 @@ def read_hidem(path: str | Path) -> Grid:
                     vals = [float(p) for p in parts]
                 except ValueError:
                     raise GridError(f"{src}:{lineno}: not a row of numbers: {line.strip()[:60]!r}") from None
+                if count is None and ncols is None and not rows and len(vals) == 1 and vals[0].is_integer() \
+                        and vals[0] >= 0:
+                    count = (lineno, int(vals[0]))   # HiDEM's count line
+                    continue
                 if ncols is None:
                     ncols = len(vals)
                     if ncols < 6:
@@ -137,6 +149,10 @@ def read_hidem(path: str | Path) -> Grid:
         raise GridError(open_problem(exc, src, "geometry file")) from None
     if not rows:
         raise GridError(f"{src}: no data rows")
+    notes = []
+    if count is not None and count[1] != len(rows):
+        notes.append(f"{src}: line {count[0]} announces {count[1]} rows (HiDEM's count line) but {len(rows)} follow; "
+                     f"all {len(rows)} are used (HiDEM would read {'only the first ' + str(count[1]) if count[1] < len(rows) else 'past the end and stop'})")
     a = np.asarray(rows, dtype=float)
     xs = np.unique(a[:, 0])
     ys = np.unique(a[:, 1])
@@ -167,21 +183,28 @@ def read_hidem(path: str | Path) -> Grid:
             g = np.empty(nx * ny)
             g[flat] = a[:, col]
             fields[name] = g.reshape(ny, nx)
-    return Grid(xs, ys, fields, src)
+    return Grid(xs, ys, fields, src, notes)
 
 
-def write_hidem(path: str | Path, grid: Grid) -> None:
-    """Write a grid as HiDEM text (x y surf base bed friction [mask])."""
+def write_hidem(path: str | Path, grid: Grid, mask: bool = True) -> int:
+    """Write a grid as HiDEM text: the number of rows, then ``x y surf base bed friction [mask]`` rows.
+
+    HiDEM v2.1.1 reads exactly this (no comment lines: its reader takes the
+    first line for the count). Returns the number of rows.
+    """
     X, Y = np.meshgrid(grid.x, grid.y)
     cols = [X.ravel(), Y.ravel()]
     for name in ("surface", "base", "bed", "friction"):
         if name not in grid.fields:
             raise GridError(f"write_hidem: field '{name}' missing")
         cols.append(grid.fields[name].ravel())
-    if "mask" in grid.fields:
+    if mask and "mask" in grid.fields:
         cols.append(grid.fields["mask"].ravel())
-    np.savetxt(path, np.column_stack(cols), fmt="%.6f", header="x y surf base bed friction" +
-               (" mask" if "mask" in grid.fields else ""))
+    data = np.column_stack(cols)
+    with open(path, "w", encoding="ascii") as fh:
+        fh.write(f"{len(data)}\n")
+        np.savetxt(fh, data, fmt="%.6f")
+    return len(data)
 
 
 # --------------------------------------------------------------------------

@@ -35,6 +35,11 @@ class Packing:
     geometry : the :class:`Geometry` it was built from.
     lattice : "hcp" | "fcc".
     timings : dict of build times (s).
+    size : float, m, the configured particle size (``particles.diameter``): the
+        sphere diameter, or HiDEM's Scale with ``size_convention = "hidem_scale"``;
+        the lengths and areas that the model gives per particle size (drag per
+        size^2, drag zones in sizes) use it. NaN: the same as ``diameter``.
+    weak : (M,) bool, bonds made weak at set-up (``bonds.porosity``).
     """
 
     positions: np.ndarray
@@ -46,6 +51,14 @@ class Packing:
     geometry: Geometry
     lattice: str
     timings: dict = field(default_factory=dict)
+    size: float = math.nan
+    weak: np.ndarray | None = None
+
+    def __post_init__(self):
+        if math.isnan(self.size):
+            self.size = self.diameter
+        if self.weak is None:
+            self.weak = np.zeros(len(self.bonds), dtype=bool)
 
     @property
     def n_particles(self) -> int:
@@ -99,6 +112,8 @@ def fill_geometry(geom: Geometry, d: float, lattice: str) -> np.ndarray:
         b = geom.sample("base", xy[:, 0], xy[:, 1])
         s = geom.sample("surface", xy[:, 0], xy[:, 1])
         ok = (s - b >= d - 1e-9) & _mask_at(geom, xy)
+        if geom.strict:
+            ok &= _cell_has_ice(geom, xy)
         return b + R, s, ok
 
     pts = fill_columns(lattice, d, x0 + R, x1 - R, y0 + R, y1 - R, z0, column_range)
@@ -108,6 +123,18 @@ def fill_geometry(geom: Geometry, d: float, lattice: str) -> np.ndarray:
             cut |= notch.contains(pts)
         pts = pts[~cut]
     return pts
+
+
+def _cell_has_ice(geom: Geometry, xy: np.ndarray) -> np.ndarray:
+    """True where all four nodes of the grid cell holding xy have ice (HiDEM v2.1.1 glas.f90, StrictDomain)."""
+    thick = geom.surface - geom.base
+    nx, ny = len(geom.x), len(geom.y)
+    dx = geom.x[1] - geom.x[0]
+    dy = geom.y[1] - geom.y[0]
+    i = np.clip(np.floor((xy[:, 0] - geom.x[0]) / dx).astype(np.int64), 0, nx - 2)
+    j = np.clip(np.floor((xy[:, 1] - geom.y[0]) / dy).astype(np.int64), 0, ny - 2)
+    ice = (thick > 0) & geom.mask
+    return ice[j, i] & ice[j, i + 1] & ice[j + 1, i] & ice[j + 1, i + 1]
 
 
 def _mask_at(geom: Geometry, xy: np.ndarray) -> np.ndarray:
@@ -147,21 +174,24 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
     t0 = time.perf_counter()
     geom = geometry if geometry is not None else build_geometry(cfg)
     t1 = time.perf_counter()
-    d = cfg.particles.diameter
+    d = cfg.sphere_diameter
     lattice = cfg.particles.lattice
+    given = f"particles.diameter = {cfg.particles.diameter} m" + (
+        f" (HiDEM Scale; sphere diameter {d:.4g} m)" if cfg.particles.size_convention == "hidem_scale" else "")
     pos = fill_geometry(geom, d, lattice)
     t2 = time.perf_counter()
     if len(pos) == 0:
-        raise GeometryError(f"{geom.source}: no particle fits the ice (thickness below particles.diameter = {d} m "
+        raise GeometryError(f"{geom.source}: no particle fits the ice (thickness below {given} "
                             "everywhere, or everything is cut away): no ice at all")
     h = LAYER_SPACING[lattice] * d
     max_layers = int(math.floor((float(geom.thickness.max()) - d) / h)) + 1
     if max_layers < cfg.particles.min_layers:
+        limit = _diameter_for_layers(float(geom.thickness.max()), cfg.particles.min_layers, lattice)
+        limit *= cfg.particles.diameter / d
         raise GeometryError(
-            f"particles.diameter = {d} m is too coarse for the geometry: the thickest ice "
+            f"{given} is too coarse for the geometry: the thickest ice "
             f"({float(geom.thickness.max()):.3g} m) holds only {max_layers} particle layers, fewer than "
-            f"particles.min_layers = {cfg.particles.min_layers}; use particles.diameter <= "
-            f"{_diameter_for_layers(float(geom.thickness.max()), cfg.particles.min_layers, lattice):.3g} m")
+            f"particles.min_layers = {cfg.particles.min_layers}; use particles.diameter <= {limit:.3g} m")
     bonds = find_bonds(pos, d)
     t3 = time.perf_counter()
     dv = pos[bonds[:, 1]] - pos[bonds[:, 0]]
@@ -170,7 +200,21 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
     mass = particle_mass(cfg.ice.density, d)
     t4 = time.perf_counter()
     return Packing(pos, d, mass, bonds, length0, sets, geom, lattice,
-                   timings=dict(geometry=t1 - t0, lattice=t2 - t1, bonds=t3 - t2, sets=t4 - t3, total=t4 - t0))
+                   timings=dict(geometry=t1 - t0, lattice=t2 - t1, bonds=t3 - t2, sets=t4 - t3, total=t4 - t0),
+                   size=cfg.particles.diameter, weak=weak_bonds(len(bonds), cfg.bonds.porosity, cfg.run.seed))
+
+
+def weak_bonds(n_bonds: int, porosity: float, seed: int) -> np.ndarray:
+    """(M,) bool: each bond weak independently with probability ``porosity`` (HiDEM's "Porosity").
+
+    HiDEM v2.1.1 (wave2.f90) draws one uniform number per bond at set-up and
+    makes the bond weak (Young's modulus 0.1 Pa) when it exceeds 1 - POR. Here
+    numpy's PCG64 generator seeded with ``run.seed`` draws them in bond order,
+    so the pattern is reproducible and independent of the thread count.
+    """
+    if porosity <= 0 or n_bonds == 0:
+        return np.zeros(n_bonds, dtype=bool)
+    return np.random.default_rng(seed).random(n_bonds) < porosity
 
 
 def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray | None = None,
@@ -185,7 +229,7 @@ def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray
     """
     from .geometry import Geometry
 
-    d = cfg.particles.diameter
+    d = cfg.sphere_diameter
     pos = np.ascontiguousarray(positions, dtype=float)
     if bonds is None:
         bonds = find_bonds(pos, d, boxsize=boxsize) if len(pos) > 1 else np.zeros((0, 2), np.int64)
@@ -211,7 +255,8 @@ def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray
     sets = particle_sets(pos, geom, d, cfg.particles.lattice, 0.0)
     if fixed is not None:
         sets["fixed"] = np.asarray(fixed, dtype=bool)
-    return Packing(pos, d, particle_mass(cfg.ice.density, d), bonds, length0, sets, geom, cfg.particles.lattice)
+    return Packing(pos, d, particle_mass(cfg.ice.density, d), bonds, length0, sets, geom, cfg.particles.lattice,
+                   size=cfg.particles.diameter, weak=weak_bonds(len(bonds), cfg.bonds.porosity, cfg.run.seed))
 
 
 def _diameter_for_layers(thickness: float, layers: int, lattice: str) -> float:

@@ -53,8 +53,14 @@ class BeamStiffness:
         return self.ks / self.kn
 
 
-def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: str) -> BeamStiffness:
+def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: str,
+                   modulus_of: str = "lattice") -> BeamStiffness:
     """Beam bond stiffness calibrated so that the lattice has modulus ``young``.
+
+    With ``modulus_of = "beam"`` ``young`` is the beams' own modulus E_b
+    instead (HiDEM v2.1.1, kmat.f: the beam material gets "Youngs Modulus");
+    the lattice is then softer, E_x = c E_b W^2/L^2 (0.70 E_b for HiDEM's
+    FCC and section).
 
     The beam has length L = d and a square section of side W = beam_width * d
     (HiDEM: W = 0.7 s, L = 1.1225 s, i.e. beam_width = 0.6236). Euler-Bernoulli
@@ -73,7 +79,7 @@ def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: st
     Parameters
     ----------
     young : float
-        Target lattice Young's modulus E (Pa), ``ice.young``.
+        Lattice Young's modulus E (Pa), ``ice.young`` (or E_b, see ``modulus_of``).
     diameter : float
         Particle diameter d (m).
     beam_width : float
@@ -82,11 +88,17 @@ def beam_stiffness(young: float, diameter: float, beam_width: float, lattice: st
     """
     L = diameter
     shear_ratio = beam_width ** 2
-    coef = lattice_modulus_coefficient(lattice, shear_ratio)
-    kn = young * diameter / coef
     W = beam_width * L
     A = W * W
-    Eb = kn * L / A
+    if modulus_of == "beam":
+        Eb = young
+        kn = Eb * A / L
+    elif modulus_of == "lattice":
+        coef = lattice_modulus_coefficient(lattice, shear_ratio)
+        kn = young * diameter / coef
+        Eb = kn * L / A
+    else:
+        raise ValueError(f"modulus_of must be 'lattice' or 'beam', got {modulus_of!r}")
     I = W ** 4 / 12.0
     J = W ** 4 / 6.0
     ks = 12.0 * Eb * I / L ** 3
@@ -406,9 +418,25 @@ def relative_rotation(q: np.ndarray, pairs: np.ndarray, measure: str = "angle") 
     raise ValueError(f"unknown rotation measure {measure!r}")
 
 
-def breakage_load(strain: np.ndarray, rotation: np.ndarray, bending_weight: float) -> np.ndarray:
-    """HiDEM's bond load eps + w |theta_i - theta_j| (1), seed eq. S2."""
+def breakage_load(strain: np.ndarray, rotation: np.ndarray, bending_weight) -> np.ndarray:
+    """HiDEM's bond load eps + w |theta_i - theta_j| (1), seed eq. S2 (w a number or one per bond)."""
     return strain + bending_weight * rotation
+
+
+def bending_weights(rule: str, bending_weight: float, length0: np.ndarray):
+    """Weight of the rotation term per bond, in strain per radian.
+
+    ``seed`` (eq. S2: eps + w |dtheta| >= eps_c): None, meaning w for every
+    bond. ``hidem_v2`` (HiDEM v2.1.1, wave2.f90: (DL - L) + 0.05 MAXV >
+    SCL x MaxLoad, lengths in metres, rotations in radians): dividing by the
+    bond length L gives eps + (w x 1 m / L) MAXV >= eps_c, so the weight is
+    w / L (L in m): 0.05 / 11.2 m = 0.0045 at Scale 10 m, 0.022 at Scale 2 m.
+    """
+    if rule == "seed":
+        return None
+    if rule == "hidem_v2":
+        return bending_weight * 1.0 / np.asarray(length0, dtype=float)
+    raise ValueError(f"unknown fracture.rule {rule!r}")
 
 
 def layer_spacing(lattice: str, diameter: float) -> float:

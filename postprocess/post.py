@@ -58,6 +58,7 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
     strain = last["bond_strain"]
     crev = mt.crevasse_bonds(last["position"], pairs, strain, sea, threshold, water)
     broken = last["bond_broken"]
+    weak = rd.weak
     t_frac = cfg.fracture.after_time
     m = rd.manifest
     out = dict(
@@ -65,6 +66,11 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
         n_particles=int(len(rd.position0)), n_bonds=int(len(pairs)), particle_diameter=float(a["particle_diameter"]),
         dt=float(a["dt"]), time_end=float(last["time"]),
         broken_bonds=int(broken.sum()), broken_percent=100.0 * float(broken.mean()) if len(broken) else 0.0,
+        weak_bonds=int(weak.sum()), broken_weak_bonds=int((broken & weak).sum()),
+        broken_sound_bonds=int((broken & ~weak).sum()),
+        particle_size=float(a.get("particle_size", a["particle_diameter"])),
+        size_convention=str(a.get("size_convention", "diameter")),
+        hidem_scale=float(a.get("hidem_scale", float(a["particle_diameter"]) / 2 ** (1 / 6))),
         kinetic_energy_end=float(s["kinetic_energy"][-1]),
         kinetic_energy_drop_by_fracture=mt.kinetic_energy_drop(s["time"], s["kinetic_energy"], t_frac),
         crevasse_threshold=threshold, crevasse_bonds=int(len(crev)),

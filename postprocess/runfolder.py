@@ -14,7 +14,8 @@ A run folder ``DIR`` holds::
   ``particle_diameter``, ``config`` (resolved TOML text), ``n_frames``;
 * ``/particles/position0`` (N,3) m, ``radius`` (N) m, ``mass`` (N) kg,
   ``fixed`` (N) bool;
-* ``/bonds/pairs`` (M,2), ``length0`` (M) m, ``broken_time`` (M) s (NaN: intact);
+* ``/bonds/pairs`` (M,2), ``length0`` (M) m, ``broken_time`` (M) s (NaN: intact),
+  ``weak`` (M) bool (made weak at set-up, ``bonds.porosity``);
 * ``/series/time`` s, ``kinetic_energy`` J, ``broken_bonds`` (cumulative
   count), ``max_speed`` m/s, ``step``;
 * ``/frames/NNNNNN`` (time order) with attribute ``time`` and datasets
@@ -45,7 +46,7 @@ UNITS = {
     "position0": "m", "radius": "m", "mass": "kg", "fixed": "1", "pairs": "1", "length0": "m",
     "broken_time": "s", "time": "s", "kinetic_energy": "J", "broken_bonds": "1", "max_speed": "m s^-1",
     "step": "1", "position": "m", "velocity": "m s^-1", "bond_strain": "1", "bond_broken": "1",
-    "dissipated_viscous": "J", "bed_drag_power": "W",
+    "dissipated_viscous": "J", "bed_drag_power": "W", "weak": "1",
 }
 
 SERIES_KEYS = ("time", "step", "kinetic_energy", "broken_bonds", "max_speed")
@@ -126,8 +127,9 @@ class RunWriter:
             for k in ("position0", "radius", "mass", "fixed"):
                 _dataset(p, k, static[k])
             b = f.create_group("bonds")
-            for k in ("pairs", "length0"):
-                _dataset(b, k, static[k])
+            for k in ("pairs", "length0", "weak"):
+                if k in static:
+                    _dataset(b, k, static[k])
 
         _h5_atomic(self.dir / "static.h5", fill)
 
@@ -153,7 +155,9 @@ class RunWriter:
         def fill(f):
             self._root(f, series, bonds_broken_time, status, completed=False)
             f["particles"] = h5py.ExternalLink("static.h5", "/particles")
-            for k in ("pairs", "length0"):
+            with h5py.File(self.dir / "static.h5", "r") as st:
+                names = list(st["bonds"])
+            for k in names:
                 f["bonds"][k] = h5py.ExternalLink("static.h5", f"/bonds/{k}")
             fr = f.create_group("frames")
             for idx, _ in self.frames:
@@ -181,7 +185,7 @@ class RunWriter:
             self._root(f, series, bonds_broken_time, status, completed)
             with h5py.File(self.dir / "static.h5", "r") as st:
                 st.copy("particles", f)
-                for k in ("pairs", "length0"):
+                for k in st["bonds"]:
                     st.copy(f"bonds/{k}", f["bonds"])
             fr = f.create_group("frames")
             for idx, _ in self.frames:
@@ -405,6 +409,12 @@ class RunData:
     @property
     def broken_time(self) -> np.ndarray:
         return self.h5["bonds"]["broken_time"][()]
+
+    @property
+    def weak(self) -> np.ndarray:
+        """(M,) bool, bonds made weak at set-up (bonds.porosity); all False in runs without porosity."""
+        b = self.h5["bonds"]
+        return b["weak"][()] if "weak" in b else np.zeros(len(self.pairs), dtype=bool)
 
     @property
     def position0(self) -> np.ndarray:

@@ -6,6 +6,8 @@
     hidem post DIR [DIR ...] [--compare OUT]      figures, VTK, summary.json
     hidem sweep SWEEP --out DIR [--jobs N]        a parameter sweep (Dask)
     hidem export CONFIG --out FILE                the geometry as HiDEM's text grid
+    hidem export CONFIG --hidem DIR               a HiDEM v2.1.1 case (geometry and inp.dat in HiDEM's frame)
+    hidem import-hidem INP.DAT --out CONFIG.toml  a HiDEM input file as a configuration
 
 Bad input prints one line per problem (no traceback) and exits with code 2;
 a numerically unstable run exits with code 3.
@@ -23,12 +25,13 @@ def _input_errors():
     from glacier_setup.config import ConfigError
     from glacier_setup.geometry import GeometryError
     from glacier_setup.gridio import GridError
+    from glacier_setup.hidem import HidemError
     from postprocess.runfolder import FolderError
 
     from .checkpoint import CheckpointError
     from .runner import RunError
 
-    return ConfigError, GeometryError, GridError, RunError, FolderError, CheckpointError
+    return ConfigError, GeometryError, GridError, RunError, FolderError, CheckpointError, HidemError
 
 
 def _fail(exc) -> int:
@@ -106,9 +109,41 @@ def cmd_export(args) -> int:
     from glacier_setup.geometry import build_geometry
     from glacier_setup.gridio import write_hidem
 
+    from .runner import RunError
+
     cfg = load_config(args.config, args.set)
-    write_hidem(args.out, build_geometry(cfg).grid())
-    print(f"wrote {args.out}")
+    if bool(args.out) == bool(args.hidem):
+        raise RunError("hidem export needs exactly one of --out FILE (the geometry grid) or --hidem DIR (a case)")
+    if args.out:
+        n = write_hidem(args.out, build_geometry(cfg).grid())
+        print(f"wrote {args.out} ({n} rows after HiDEM's count line; the model's frame: flow along x)")
+        return 0
+    from glacier_setup.hidem import write_case
+
+    from .runner import prepare
+    from .simulation import ModelPlan
+
+    packing, _ = prepare(cfg)
+    dt = ModelPlan(cfg, packing).dt_run
+    notes = write_case(cfg, packing, args.hidem, dt, buffer=args.buffer, front_buffer=args.front_buffer,
+                       run_name=Path(args.hidem).name or "case")
+    print(f"wrote the HiDEM case {args.hidem} (geom.dat, inp.dat, README.txt); {packing.n_particles} particles "
+          f"here at Scale {cfg.hidem_scale:.4g} m")
+    for n in notes:
+        print(f"  - {n}")
+    return 0
+
+
+def cmd_import_hidem(args) -> int:
+    from glacier_setup.config import load_config
+    from glacier_setup.hidem import config_from_inp, write_config
+
+    over, notes = config_from_inp(args.inp)
+    out = write_config(over, notes, args.out, str(args.inp))
+    load_config(out)  # the converted file must validate
+    print(f"wrote {out} from {args.inp}; check it with: hidem check {out}")
+    for n in notes:
+        print(f"  - {n}")
     return 0
 
 
@@ -151,11 +186,20 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dry-run", action="store_true", help="list the runs without running them")
     s.set_defaults(func=cmd_sweep)
 
-    e = sub.add_parser("export", help="write the configured geometry as HiDEM's text grid")
+    e = sub.add_parser("export", help="the configured geometry as HiDEM's text grid, or a whole HiDEM case")
     e.add_argument("config")
-    e.add_argument("--out", required=True)
+    e.add_argument("--out", help="geometry file (count line, then x y surf base bed friction mask; this frame)")
+    e.add_argument("--hidem", metavar="DIR", help="a HiDEM v2.1.1 case: geom.dat and inp.dat in HiDEM's frame")
+    e.add_argument("--buffer", type=float, help="m, ice-free margin at the sides/upstream (default 4 cells or 4 s)")
+    e.add_argument("--front-buffer", type=float, help="m, ice-free water beyond the front (default half the "
+                                                      "thickest ice)")
     e.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     e.set_defaults(func=cmd_export)
+
+    m = sub.add_parser("import-hidem", help="translate a HiDEM v2.1.1 input file into a configuration")
+    m.add_argument("inp", help="HiDEM's input file (inp.dat)")
+    m.add_argument("--out", required=True, help="the TOML configuration to write")
+    m.set_defaults(func=cmd_import_hidem)
     return p
 
 

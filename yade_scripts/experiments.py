@@ -95,7 +95,8 @@ def _relax(sim, max_steps: int, tol: float = 1e-5, every: int = 50) -> int:
 # --------------------------------------------------------------------------
 
 def calibration(lattice: str = "hcp", d: float = 1.0, reps=(6, 4, 3), strain: float = 2e-5,
-                beam_width: float | None = None, relax_tol: float = 1e-6, relax_max: int = 20000) -> dict:
+                beam_width: float | None = None, relax_tol: float = 1e-6, relax_max: int = 20000,
+                porosity: float = 0.0) -> dict:
     """Uniaxial-stress moduli of the bulk lattice from a periodic cell.
 
     Three successive small normal strains (x, then y, then z) are applied
@@ -105,7 +106,8 @@ def calibration(lattice: str = "hcp", d: float = 1.0, reps=(6, 4, 3), strain: fl
     normal block of the stiffness, inverted for E_x, E_y, E_z and Poisson's
     ratios (uniaxial stress).
     """
-    extra = [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "damping.newton=0.7"]
+    extra = [f"particles.diameter={d}", f'particles.lattice="{lattice}"', "damping.newton=0.7",
+             f"bonds.porosity={porosity}"]
     if beam_width is not None:
         extra.append(f"bonds.beam_width={beam_width}")
     cfg = config(*extra)
@@ -406,7 +408,7 @@ def tension(d: float = 1.0, size=(20, 6, 6), strain_rate: float = 6e-4, after_ti
 
 
 def tension_periodic(lattice: str = "hcp", d: float = 1.0, reps=(8, 4, 3), strain_rate: float = 0.02,
-                     nu_lateral=None) -> dict:
+                     nu_lateral=None, porosity: float = 0.0) -> dict:
     """Uniaxial tension of the bulk lattice (periodic cell) until the first bonds break.
 
     The cell is stretched along x at ``strain_rate`` (1/s) while its lateral
@@ -417,10 +419,10 @@ def tension_periodic(lattice: str = "hcp", d: float = 1.0, reps=(8, 4, 3), strai
     at the first break and the residual lateral stress.
     """
     if nu_lateral is None:
-        cal = calibration(lattice, d)
+        cal = calibration(lattice, d, reps=reps, porosity=porosity)
         nu_lateral = (cal["nu_xy"], cal["nu_xz"])
     cfg = config(f"particles.diameter={d}", f'particles.lattice="{lattice}"', "fracture.enabled=true",
-                 "damping.mode=newton", "damping.newton=0.2")
+                 "damping.mode=newton", "damping.newton=0.2", f"bonds.porosity={porosity}")
     pos, box = periodic_block(lattice, d, tuple(reps))
     pk = packing_from_positions(cfg, pos, boxsize=box)
     sim = _sim(cfg, pk, periodic_cell=box)

@@ -86,7 +86,7 @@ def versions() -> dict:
 
 def precheck(cfg: Config, packing: Packing) -> dict:
     """Time-step checks that need no YADE (raise ConfigError with a clear message)."""
-    st = ph.beam_stiffness(cfg.ice.young, packing.diameter, cfg.bonds.beam_width, packing.lattice)
+    st = ph.beam_stiffness(cfg.ice.young, packing.diameter, cfg.bonds.beam_width, packing.lattice, cfg.ice.modulus_of)
     dt_c = ph.critical_time_step(st, packing.mass, packing.diameter, packing.lattice)
     if cfg.run.dt != "auto" and cfg.run.dt > dt_c and not cfg.run.allow_unstable_dt:
         raise ConfigError(
@@ -202,6 +202,8 @@ class Run:
         cfg = self.cfg
         # dt: the run's time step (the fracture phase; settle.mode = "fast" settles with a larger one)
         return dict(dt=self.sim.dt_run, sea_level=cfg.water.sea_level, particle_diameter=self.pk.diameter,
+                    particle_size=self.pk.size, size_convention=cfg.particles.size_convention,
+                    hidem_scale=cfg.hidem_scale,
                     config=cfg.to_toml(), lattice=self.pk.lattice, fracture_after_time=cfg.fracture.after_time,
                     water_enabled=cfg.water.enabled,
                     front_x=float(self.pk.geometry.front_x) if self.pk.geometry.front_x is not None else np.nan)
@@ -209,7 +211,7 @@ class Run:
     def _static(self) -> dict:
         N = self.pk.n_particles
         return dict(position0=self.pk.positions, radius=np.full(N, self.pk.radius), mass=np.full(N, self.pk.mass),
-                    fixed=self.sim.fixed.copy(), pairs=self.pk.bonds, length0=self.pk.length0)
+                    fixed=self.sim.fixed.copy(), pairs=self.pk.bonds, length0=self.pk.length0, weak=self.pk.weak)
 
     def log_engines(self) -> None:
         self.log.info(f"engines ({self.sim.state.describe()}):")

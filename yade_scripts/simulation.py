@@ -122,7 +122,7 @@ class ModelPlan:
         self.N = packing.n_particles
         self.mass = packing.mass
         self.inertia = ph.sphere_inertia(self.mass, d)
-        self.stiff = ph.beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, packing.lattice)
+        self.stiff = ph.beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, packing.lattice, cfg.ice.modulus_of)
         self.dt_critical = ph.critical_time_step(self.stiff, self.mass, d, packing.lattice)
         # held particles: the upstream band (boundary.upstream_dofs blocked) and, with lateral = "fixed",
         # the margins (all blocked); self.fixed marks them all (run.h5 /particles/fixed)

@@ -114,7 +114,7 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
     for d in (4.0, 3.5, 3.0, 2.5, 1.75):
         cfg = base.replace(**{"particles.diameter": d})
         n = n10 * (10.0 / d) ** 3
-        st = beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, cfg.particles.lattice)
+        st = beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, cfg.particles.lattice, cfg.ice.modulus_of)
         from glacier_setup.physics import particle_mass
 
         dt_c = critical_time_step(st, particle_mass(cfg.ice.density, d), d, "hcp")

@@ -43,6 +43,10 @@ class Breakage(Term):
         self.below_at_last_check = None   # (M,) bool or None: bonds below eps_c at the previous check
         self.median_overload = 0.0        # largest median overload of >= 5 bonds broken at one check
         self.max_overload = 0.0           # largest (eps + w theta) / eps_c of a bond broken by the combined rule
+        # fracture.rule = "hidem_v2": HiDEM's weight multiplies radians into metres of elongation, so per unit
+        # strain it is w x 1 m / L for a bond of length L (the seed's rule: w itself for every bond)
+        self.weights = ph.bending_weights(self.cfg.fracture.rule, self.cfg.fracture.bending_weight,
+                                          sim.pk.length0)
 
     def resolve_period(self, dt_ratio: float) -> None:
         """fracture.check_interval, or for "auto" floor(1 / dt_ratio) (:func:`glacier_setup.physics.check_interval_auto`)."""
@@ -59,9 +63,14 @@ class Breakage(Term):
         f = self.cfg.fracture
         if not f.enabled:
             return [EngineInfo("breakage", "PyRunner", self.period, "off (fracture.enabled = false)")]
+        if f.rule == "hidem_v2":
+            rule = (f"HiDEM v2.1.1 rule (DL - L) + {f.bending_weight} m/rad x max|dtheta_k| >= {f.strain_threshold} L "
+                    f"({f.rotation_measure})")
+        else:
+            rule = (f"combined rule eps + {f.bending_weight} |theta_i - theta_j| >= {f.strain_threshold} "
+                    f"(seed eq. S2, {f.rotation_measure})")
         return [EngineInfo("breakage", "PyRunner", self.period,
-                           f"combined rule eps + {f.bending_weight} |theta_i - theta_j| >= {f.strain_threshold} "
-                           f"(seed eq. S2) after t = {f.after_time} s; pure tension is YADE's, every step")]
+                           f"{rule} after t = {f.after_time} s; pure tension is YADE's, every step")]
 
     # ---- switching
     def enable(self) -> None:
@@ -96,11 +105,12 @@ class Breakage(Term):
         # the relative rotation is needed only where it could matter: it never exceeds the sum of the two
         # particles' own rotation angles, so bonds whose strain plus w x that sum stays below eps_c / 2 are
         # neither broken nor candidates (the result is exactly that of evaluating every bond)
+        w = self.weights[intact] if self.weights is not None else cfg.bending_weight
         own = ph.rotation_angles(s.ori)
-        load = eps + cfg.bending_weight * (own[pairs[:, 0]] + own[pairs[:, 1]])
+        load = eps + w * (own[pairs[:, 0]] + own[pairs[:, 1]])
         near = np.flatnonzero(load >= 0.5 * cfg.strain_threshold)
         load[near] = ph.breakage_load(eps[near], ph.relative_rotation(s.ori, pairs[near], cfg.rotation_measure),
-                                      cfg.bending_weight)
+                                      w[near] if self.weights is not None else w)
         over = load >= cfg.strain_threshold
         cand = intact[(load >= 0.5 * cfg.strain_threshold) & ~over]
         # overload: bonds that were below eps_c at the previous check and are far above it now

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .base import EngineInfo, Term
 
 BIG = 1e30          # Pa, "unbreakable" cohesion before the fracture time
@@ -59,12 +61,29 @@ class Contacts(Term):
         return [self.resetter, self.collider, self.iloop]
 
     def after_bonding(self) -> None:
-        """After step 0: new contacts become Hertz-Mindlin, detection back to touching."""
+        """After step 0: weak bonds softened, new contacts become Hertz-Mindlin, detection back to touching."""
+        self.weaken(self.sim.pk.weak)
         self.iloop.physDispatcher.functors = [self.ip2_mindlin]
         self.ig2.interactionDetectionFactor = 1.0
         self.bo1.aabbEnlargeFactor = 1.0
         self.ice_mat.young = self.cfg.contact.young
         self.ice_mat.poisson = self.cfg.contact.poisson
+
+    def weaken(self, weak) -> int:
+        """Give the bonds in ``weak`` the beam modulus ``bonds.weak_young`` (HiDEM's porosity: 0.1 Pa).
+
+        Every stiffness of the beam (kn, ks, kr, ktw) scales with its modulus,
+        so each is multiplied by weak_young / E_b. A weak bond stays a bond: it
+        is damped and fracture-tested like the others (HiDEM v2.1.1 does both).
+        """
+        sim = self.sim
+        idx = np.flatnonzero(weak)
+        factor = self.cfg.bonds.weak_young / sim.stiff.beam_modulus
+        bonds = sim.pk.bonds
+        for k in idx.tolist():
+            p = sim.O.interactions[int(bonds[k, 0]), int(bonds[k, 1])].phys
+            p.kn, p.ks, p.kr, p.ktw = p.kn * factor, p.ks * factor, p.kr * factor, p.ktw * factor
+        return len(idx)
 
     def relink(self, by_label: dict) -> None:
         self.resetter = by_label["force_reset"]

@@ -192,9 +192,20 @@ class PairDamping(Term):
                 dw[:, k] = np.bincount(i, T[:, k] + Tw[:, k], N) + np.bincount(j, T[:, k] - Tw[:, k], N)
             vel += dv / m * free_v
             ang += dw / inertia * free_w
+        self._rotational_drag(ang, free_w)
         e1 = 0.5 * m * np.einsum("ij,ij->", vel, vel) + 0.5 * inertia * np.einsum("ij,ij->", ang, ang)
         self.dissipated += e0 - e1
         sim.state.write_velocities(vel, ang)
+
+    def _rotational_drag(self, ang: np.ndarray, free_w: np.ndarray) -> None:
+        """drag.rotational: torque -C w on every particle with its drag coefficient C (kg/s), as HiDEM applies
+        VDP to all six degrees of freedom (v2.1.1, effload.f90 / wave2.f90); implicit over the interval,
+        w <- w / (1 + k dt C / I). (HiDEM's rotational inertia is a cube's, m s^2 / 6; here the sphere's.)"""
+        if not self.cfg.drag.rotational:
+            return
+        c = np.nan_to_num(self.sim.drag.coef, nan=0.0)
+        f = 1.0 / (1.0 + self.period * self.sim.dt * c / self.sim.inertia)
+        ang *= np.where(free_w > 0, f[:, None], 1.0)
 
     def _run_relative_velocity(self) -> None:
         sim = self.sim
@@ -213,6 +224,7 @@ class PairDamping(Term):
             c = coef / nsub
             for _ in range(nsub):
                 arr -= c * (L @ arr) * free
+        self._rotational_drag(ang, free_w)
         e1 = 0.5 * sim.mass * np.einsum("ij,ij->", vel, vel) + 0.5 * sim.inertia * np.einsum("ij,ij->", ang, ang)
         self.dissipated += e0 - e1
         sim.state.write_velocities(vel, ang)

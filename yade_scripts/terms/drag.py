@@ -1,9 +1,12 @@
 """Position-zoned linear drag on absolute velocity (seed eq. S1, C; section 1.2).
 
 C = C_air above sea level, C_water below, the bed value
-``drag.friction_scale`` x friction(x, y) x d^2 within ``drag.bed_zone`` of the
+``drag.friction_scale`` x friction(x, y) x s^2 within ``drag.bed_zone`` of the
 bed, with linear transitions over one particle size at the waterline and
 ``drag.bed_transition`` above the bed zone (:class:`glacier_setup.physics.DragProfile`).
+The particle size s is ``particles.diameter`` as configured: the sphere
+diameter, or HiDEM's Scale with ``size_convention = "hidem_scale"`` (HiDEM
+v2.1.1, wave2.f90: VDP = SCL^2 x coefficient, bed band 1.5 SCL).
 YADE's ``LinearDragEngine`` applies F = -6 pi nu r v to a list of bodies, so
 the particles are binned into coefficient levels (the two transition weights
 rounded to 1/``drag.levels``, the bed value to a log ladder: within
@@ -29,7 +32,7 @@ class Drag(Term):
 
     def __init__(self, sim):
         super().__init__(sim)
-        cfg, d = self.cfg, sim.pk.diameter
+        cfg, d = self.cfg, sim.pk.size   # drag per size^2 and zones in sizes (HiDEM: Scale)
         self.profile = ph.DragProfile(
             air=cfg.drag.air * d * d, water=cfg.drag.water * d * d, sea_level=cfg.water.sea_level,
             waterline_width=cfg.drag.waterline_width * d, bed_zone=cfg.drag.bed_zone * d,
@@ -59,7 +62,7 @@ class Drag(Term):
 
     def max_coefficient(self) -> float:
         """Largest drag coefficient any particle can get (kg/s)."""
-        cfg, d = self.cfg, self.sim.pk.diameter
+        cfg, d = self.cfg, self.sim.pk.size
         cb = cfg.drag.friction_scale * float(np.max(self.sim.pk.geometry.friction)) * d * d \
             if cfg.bed.kind != "none" else 0.0
         return max(cfg.drag.air * d * d, cfg.drag.water * d * d if cfg.water.enabled else 0.0, cb)
@@ -69,7 +72,7 @@ class Drag(Term):
         pos = sim.state.get().pos
         x, y, z = pos[:, 0], pos[:, 1], pos[:, 2]
         g = sim.pk.geometry
-        d = sim.pk.diameter
+        d = sim.pk.size
         bed_z = g.sample("bed", x, y) if cfg.bed.kind != "flat" else np.full(sim.N, cfg.bed.z)
         cbed = cfg.drag.friction_scale * g.sample("friction", x, y) * d * d
         coef = self.profile.quantized(z, bed_z, cbed, cfg.drag.levels)
