@@ -29,6 +29,9 @@ import numpy as np
 
 from .config import HIDEM_SCALE_TO_DIAMETER, Config, ConfigError, dump_toml
 
+#: keys HiDEM v2.1.1 stops without (io.f90)
+REQUIRED = ("Water Line", "Grid", "Scale", "No Timesteps", "Geometry File")
+
 #: HiDEM's breakage constant: 0.05 (m per radian) times the largest relative rotation component (wave2.f90)
 HIDEM_BENDING = 0.05
 
@@ -46,7 +49,8 @@ class Key:
 
 KEYS: list[Key] = [
     Key("Run Name", "text", None, "", "a file-name prefix; the run folder names a run here"),
-    Key("Geometry File", "text", None, "grid.file", "read with grid.format = \"hidem\", grid.flow_along = \"y\""),
+    Key("Geometry File", "text", None, "grid.file", "read with grid.format = \"hidem\", grid.flow_along = \"y\"; "
+                                                    "HiDEM's lattice on it with particles.anchor = \"hidem_v2\""),
     Key("Geometry File Has Mask", "logical", False, "", "the mask only drives HiDEM's margin fixing; every node is "
                                                           "read (surf = base marks no ice)"),
     Key("Work Directory", "text", "./", "", "output location: the run folder here"),
@@ -54,7 +58,8 @@ KEYS: list[Key] = [
     Key("Density", "real", 900.0, "ice.density", "kg m^-3, as is (mass per cell: rho s^3 in both)"),
     Key("Water Density", "real", 1030.0, "water.density", "kg m^-3, as is"),
     Key("Gravity", "real", 9.81, "gravity.g", "m s^-2, as is"),
-    Key("Water Line", "real", None, "water.sea_level", "m, in the geometry file's frame, as is"),
+    Key("Water Line", "real", None, "water.sea_level", "m, in the geometry file's frame, as is; buoyancy as "
+                                                       "HiDEM's step at the centre (water.buoyancy = \"step\")"),
     Key("Timestep", "real", 1.0e-4, "run.dt", "s, as is (with settle.mode = \"physical\": one step throughout)"),
     Key("No Timesteps", "int", None, "run.duration", "HiDEM runs No Timesteps + 1 steps: duration = (N + 1) dt"),
     Key("Scale", "real", None, "particles.diameter", "with particles.size_convention = \"hidem_scale\" "
@@ -80,12 +85,11 @@ KEYS: list[Key] = [
     Key("Air Drag Coefficient", "real", 10.0, "drag.air", "kg s^-1 m^-2, as is (x s^2 per particle in both)"),
     Key("Water Drag Coefficient", "real", 10.0, "drag.water", "kg s^-1 m^-2, as is"),
     Key("Drag Coefficient", "real", None, "drag.air, drag.water", "sets both"),
-    Key("Bed Stiffness Constant", "real", 1.0e8, "", "HiDEM's bed is a linear spring per particle; here the bed is "
-                                                     "a Hertz contact (contact.bed_young)"),
-    Key("Bed Damping Factor", "real", 1.0, "", "the bed spring's dashpot; here the Hertz-Mindlin bed contact's "
-                                               "restitution (contact.restitution)"),
-    Key("Bed Z Only", "logical", True, "", "the bed spring's direction; the Hertz bed contact acts along the bed "
-                                           "normal"),
+    Key("Bed Stiffness Constant", "real", 1.0e8, "bed.spring_stiffness", "N m^-1 per particle, as is, with "
+                                                     "bed.contact = \"spring\" (HiDEM's bed)"),
+    Key("Bed Damping Factor", "real", 1.0, "bed.spring_damping", "1 = critical for one particle, as is"),
+    Key("Bed Z Only", "logical", True, "bed.contact", "T (the default) is modelled: the spring acts along z; F (along the "
+                                           "bilinear bed normal) is not: the import stops"),
     Key("Viscous Distance", "real", 0.04, "", "HiDEM's short-range attraction between near particles is not "
                                               "modelled (contacts only repel)"),
     Key("Viscous Force", "real", 1.0e4, "", "as above"),
@@ -183,7 +187,7 @@ def read_inp(path: str | Path) -> dict:
             hint = f" (did you mean '{BY_NAME[m[0]].name}'?)" if m else ""
             raise HidemError(f"{where}: unknown HiDEM key {name.strip()!r}{hint}; HiDEM stops on it")
         out[key.name] = _value(key, text, where)
-    for req in ("Water Line", "Grid", "Scale", "No Timesteps", "Geometry File"):
+    for req in REQUIRED:
         if req not in out:
             raise HidemError(f"{path}: HiDEM requires the key {req!r} (io.f90 stops without it)")
     return out
@@ -215,6 +219,9 @@ def config_from_inp(inp_path: str | Path) -> tuple[dict, list[str]]:
     geom = geom if geom.is_absolute() else (inp_path.parent / geom)
     if not geom.is_file():
         raise HidemError(f"{inp_path}: Geometry File {v['Geometry File']!r} not found ({geom})")
+    if not bool(get("Bed Z Only")):
+        raise HidemError(f"{inp_path}: Bed Z Only = F (HiDEM's bed force along the bilinear bed normal) is not "
+                         "modelled here; only the default T (along z)")
     grid = read_hidem(geom)
     spacing = grid.spacing
     if not (math.isclose(spacing[0], float(v["Grid"]), rel_tol=1e-6) and math.isclose(spacing[1], float(v["Grid"]),
@@ -226,10 +233,13 @@ def config_from_inp(inp_path: str | Path) -> tuple[dict, list[str]]:
         "scene.kind": "grid", "grid.file": str(geom), "grid.format": "hidem", "grid.flow_along": "y",
         "grid.strict_domain": bool(get("Strict Domain Interpolation")),
         "bed.kind": "grid", "particles.diameter": s, "particles.size_convention": "hidem_scale",
-        "particles.lattice": "fcc", "particles.min_layers": 1,
+        "particles.lattice": "fcc", "particles.anchor": "hidem_v2", "particles.min_layers": 1,
+        "bed.contact_offset": s * (0.5 - 0.5 * HIDEM_SCALE_TO_DIAMETER), "bed.contact": "spring",
+        "bed.spring_stiffness": float(get("Bed Stiffness Constant")),
+        "bed.spring_damping": float(get("Bed Damping Factor")),
         "ice.density": float(get("Density")), "water.density": float(get("Water Density")),
         "gravity.g": float(get("Gravity")), "water.sea_level": float(v["Water Line"]),
-        "water.enabled": True,
+        "water.enabled": True, "water.buoyancy": "step",
         "run.dt": dt, "run.duration": (int(v["No Timesteps"]) + 1) * dt, "settle.mode": "physical",
         "ice.young": float(get("Youngs Modulus")), "ice.modulus_of": "beam",
         "bonds.beam_width": float(get("Width")) / HIDEM_SCALE_TO_DIAMETER,
@@ -256,7 +266,7 @@ def config_from_inp(inp_path: str | Path) -> tuple[dict, list[str]]:
         notes.append(f"Fixed Inflow Margin: the upstream band of {over['boundary.fix_upstream']:g} m (HiDEM: "
                      f"{2 * ratio + 1} grid cells from its low-y edge) is held in x and y")
     # damping: HiDEM's C' = DAMP1 s^3 as a ratio of the critical pair damping of this lattice's beams
-    cfg = load_config(None, [], extra=over)
+    cfg = load_config(None, [], extra=over, extra_origin=f"{inp_path.name} (converted)")
     st = beam_stiffness(cfg.ice.young, cfg.sphere_diameter, cfg.bonds.beam_width, "fcc", "beam")
     m = particle_mass(cfg.ice.density, cfg.sphere_diameter)
     c_trans = float(get("Translational Damping")) * s ** 3
@@ -270,13 +280,26 @@ def config_from_inp(inp_path: str | Path) -> tuple[dict, list[str]]:
                  f"{c_rot_hidem:.4g} N m s)")
     notes.append(f"Max Load = {get('Max Load'):g} (x Scale = {s * get('Max Load'):.4g} m of elongation) -> "
                  f"eps_c = {over['fracture.strain_threshold']:.4g} with fracture.rule = \"hidem_v2\"")
+    notes.append(f"the lattice is HiDEM's (particles.anchor = \"hidem_v2\": FCC planes at absolute heights k b/2, "
+                 f"anchored on its raster); the bed is its spring (bed.contact = \"spring\", k = "
+                 f"{get('Bed Stiffness Constant'):g} N/m, damping factor {get('Bed Damping Factor'):g}) starting at "
+                 f"centre height bed + Scale/2 (bed.contact_offset = {over['bed.contact_offset']:.4g} m)")
     notes.append(f"Youngs Modulus = {get('Youngs Modulus'):g} Pa is the beams' modulus (ice.modulus_of = \"beam\"); "
                  "the lattice modulus is about 0.70 of it")
+    io_keys = ("Work Directory", "Results Directory", "Restart Output Interval")
+    same_rot = math.isclose(c_rot_hidem, c_rot_here, rel_tol=0.01)
     for name, val in v.items():
         key = BY_NAME[name.lower()]
-        if not key.maps_to and name not in ("Grid", "Run Name", "Geometry File Has Mask"):
-            if val != key.default:
-                notes.append(f"{name} = {val!r}: not modelled ({key.how})")
+        if key.maps_to or name in ("Grid", "Run Name", "Geometry File Has Mask") + io_keys:
+            continue
+        if name == "Rotational Damping" and same_rot:
+            continue
+        if val != key.default:
+            notes.append(f"{name} = {val!r}: not modelled ({key.how})")
+    io = [n for n in io_keys if n in v]
+    if io:
+        notes.append(f"{', '.join(io)}: HiDEM's file locations and restart steps; here everything goes to the run "
+                     "folder and checkpoints follow run.checkpoint_interval (wall time) and signals")
     return over, notes
 
 
@@ -412,6 +435,8 @@ def write_case(cfg: Config, packing, out_dir: str | Path, dt: float, buffer: flo
             ("Water Drag Coefficient", cfg.drag.water), ("Output Interval", out_int),
             ("Restart Output Interval", max(steps, 1)), ("Fixed Inflow Margin", "T" if fix else "F"),
             ("Strict Domain Interpolation", "T")]
+    if cfg.bed.contact == "spring":
+        keys += [("Bed Stiffness Constant", cfg.bed.spring_stiffness), ("Bed Damping Factor", cfg.bed.spring_damping)]
     lines = [f"{k} = {val}" for k, val in keys]
     (out / "inp.dat").write_text("\n".join(lines) + "\n")
     (out / "HIDEM_STARTINFO").write_text("inp.dat\n")
@@ -453,10 +478,15 @@ def _differences(cfg: Config, packing, dt: float, out_int: int) -> list[str]:
     if cfg.damping.form != "relative_velocity":
         notes.append("damping.form = \"bond_rate\": HiDEM damps the full relative velocity (also rigid rotation)")
     notes.append("damping: HiDEM also damps every contact pair (bonded compressed pairs twice)")
-    notes.append("buoyancy: HiDEM switches it at the particle centre (a step), here smoothed over one layer")
+    if cfg.water.buoyancy != "step":
+        notes.append("buoyancy: HiDEM switches it at the particle centre (a step), here smoothed over one layer "
+                     "(water.buoyancy = \"layer\")")
     notes.append("contacts: HiDEM's repulsion s E (L - r)^1.5 plus a short attraction band; here Hertz-Mindlin with "
-                 "contact.* parameters; HiDEM's bed is a linear spring (Bed Stiffness Constant), here a Hertz "
-                 f"contact of contact.bed_young = {cfg.contact.bed_young:g} Pa")
+                 "contact.* parameters")
+    if cfg.bed.contact == "hertz":
+        notes.append("bed: HiDEM's is a linear spring per particle (Bed Stiffness Constant, 1e8 N/m, critically "
+                     f"damped); here a Hertz contact of contact.bed_young = {cfg.contact.bed_young:g} Pa "
+                     "(bed.contact = \"spring\" is HiDEM's)")
     if not cfg.drag.rotational:
         notes.append("HiDEM also drags rotations with the translational coefficient (drag.rotational = false here)")
     if out_int * dt > cfg.run.output_interval * 1.001:
@@ -469,7 +499,8 @@ def hidem_keys_markdown() -> str:
     rows = ["| HiDEM key (v2.1.1) | type | default | here | conversion, or why not modelled |",
             "|---|---|---|---|---|"]
     for k in KEYS:
-        rows.append(f"| `{k.name}` | {k.kind} | {'(required)' if k.default is None else k.default} | "
+        default = ("(required)" if k.name in REQUIRED else "(none)") if k.default is None else k.default
+        rows.append(f"| `{k.name}` | {k.kind} | {default} | "
                     f"{'`' + k.maps_to + '`' if k.maps_to else 'not modelled'} | {k.how} |")
     return "\n".join(rows)
 

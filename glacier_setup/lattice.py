@@ -86,10 +86,11 @@ def layer_sites(lattice: str, d: float, layer_type: int, x0: float, x1: float, y
 
 
 def fill_columns(lattice: str, d: float, x0: float, x1: float, y0: float, y1: float, z0: float,
-                 column_range) -> np.ndarray:
+                 column_range, origin: tuple[float, float] | None = None) -> np.ndarray:
     """Centres (N, 3) of all lattice sites with z in each column's range.
 
-    Layer k sits at z0 + k h and is of type k mod 2. ``column_range(xy)``
+    Layer k sits at z0 + k h and is of type k mod 2; ``origin`` (default
+    (x0, y0)) is an xy site of the even layers. ``column_range(xy)``
     returns (z_lo, z_hi, ok) for column positions xy (n, 2): a site is kept
     where ok and z_lo <= z < z_hi (z_hi exclusive, matching HiDEM's
     base <= z < surface rule). The xy window is inclusive.
@@ -98,7 +99,7 @@ def fill_columns(lattice: str, d: float, x0: float, x1: float, y0: float, y1: fl
     eps = 1e-9
     parts = []
     for t in (0, 1):
-        xy = layer_sites(lattice, d, t, x0, x1, y0, y1, origin=(x0, y0))
+        xy = layer_sites(lattice, d, t, x0, x1, y0, y1, origin=(x0, y0) if origin is None else origin)
         if len(xy) == 0:
             continue
         lo, hi, ok = column_range(xy)

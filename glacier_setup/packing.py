@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .config import Config
+from .config import HIDEM_SCALE_TO_DIAMETER, Config
 from .geometry import Geometry, GeometryError, build_geometry
 from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, fill_columns, find_bonds
 from .physics import particle_mass
@@ -93,12 +93,19 @@ class Packing:
         return int(counts.max())
 
 
-def fill_geometry(geom: Geometry, d: float, lattice: str) -> np.ndarray:
-    """Lattice centres inside the geometry: base + R <= z < surface, spheres inside the xy window.
+def fill_geometry(geom: Geometry, d: float, lattice: str, anchor: str = "base") -> np.ndarray:
+    """Lattice centres inside the geometry (m, (N, 3)).
 
-    Columns thinner than one diameter hold no particle (HiDEM keeps particles
-    where the local thickness exceeds the particle size). Notch volumes are
-    removed afterwards.
+    ``anchor = "base"``: the lowest layer rests on the lowest point of the ice
+    base; a column keeps the sites with base + R <= z < surface, spheres lie
+    inside the xy window, and columns thinner than one diameter hold none.
+
+    ``anchor = "hidem_v2"`` (HiDEM v2.1.1, glas.f90; FCC only): planes at the
+    absolute heights k h (h = d / sqrt 2 = b/2), an xy site at
+    ``geom.anchor``; a column keeps the centres with base <= z < surface
+    where surface - base > Scale (s = d / 2^(1/6)), over the whole raster.
+
+    Notch volumes are removed afterwards.
     """
     R = 0.5 * d
     x0, x1 = geom.x_range
@@ -106,17 +113,29 @@ def fill_geometry(geom: Geometry, d: float, lattice: str) -> np.ndarray:
     if x1 - x0 < d or y1 - y0 < d:
         raise GeometryError(f"{geom.source}: the domain ({x1 - x0:g} m x {y1 - y0:g} m) is smaller than one "
                             f"particle diameter ({d} m)")
-    z0 = float(np.min(np.where(geom.mask, geom.base, np.inf))) + R
+    hidem = anchor == "hidem_v2"
+    if hidem and (geom.anchor is None or lattice != "fcc"):
+        raise GeometryError(f"{geom.source}: HiDEM's placement needs an fcc lattice on a grid (its anchor)")
+    ice = geom.mask & (geom.surface > geom.base)
+    base_min = float(np.min(geom.base[ice])) if ice.any() else float(np.min(geom.base))   # the ice's lowest base
+    if hidem:
+        h = LAYER_SPACING[lattice] * d
+        z0 = 2.0 * h * math.floor(base_min / (2.0 * h))   # an even plane: its xy sites are the anchor's
+        lift, min_thick = 0.0, d / HIDEM_SCALE_TO_DIAMETER
+        window = (x0, x1 - 1e-9 * d, y0, y1 - 1e-9 * d)
+    else:
+        z0, lift, min_thick = base_min + R, R, d
+        window = (x0 + R, x1 - R, y0 + R, y1 - R)
 
     def column_range(xy):
         b = geom.sample("base", xy[:, 0], xy[:, 1])
         s = geom.sample("surface", xy[:, 0], xy[:, 1])
-        ok = (s - b >= d - 1e-9) & _mask_at(geom, xy)
+        ok = ((s - b > min_thick) if hidem else (s - b >= min_thick - 1e-9)) & _mask_at(geom, xy)
         if geom.strict:
             ok &= _cell_has_ice(geom, xy)
-        return b + R, s, ok
+        return b + lift, s, ok
 
-    pts = fill_columns(lattice, d, x0 + R, x1 - R, y0 + R, y1 - R, z0, column_range)
+    pts = fill_columns(lattice, d, *window, z0, column_range, origin=geom.anchor if hidem else None)
     if geom.notches and len(pts):
         cut = np.zeros(len(pts), dtype=bool)
         for notch in geom.notches:
@@ -178,7 +197,7 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
     lattice = cfg.particles.lattice
     given = f"particles.diameter = {cfg.particles.diameter} m" + (
         f" (HiDEM Scale; sphere diameter {d:.4g} m)" if cfg.particles.size_convention == "hidem_scale" else "")
-    pos = fill_geometry(geom, d, lattice)
+    pos = fill_geometry(geom, d, lattice, cfg.particles.anchor)
     t2 = time.perf_counter()
     if len(pos) == 0:
         raise GeometryError(f"{geom.source}: no particle fits the ice (thickness below {given} "
@@ -201,7 +220,49 @@ def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
     t4 = time.perf_counter()
     return Packing(pos, d, mass, bonds, length0, sets, geom, lattice,
                    timings=dict(geometry=t1 - t0, lattice=t2 - t1, bonds=t3 - t2, sets=t4 - t3, total=t4 - t0),
-                   size=cfg.particles.diameter, weak=weak_bonds(len(bonds), cfg.bonds.porosity, cfg.run.seed))
+                   size=cfg.particles.diameter, weak=_weak(cfg, pos, bonds, d))
+
+
+def _weak(cfg: Config, pos: np.ndarray, bonds: np.ndarray, d: float) -> np.ndarray:
+    if cfg.bonds.weak_file:
+        return weak_bonds_from_file(cfg.bonds.weak_file, pos, bonds, d)
+    return weak_bonds(len(bonds), cfg.bonds.porosity, cfg.run.seed)
+
+
+def weak_bonds_from_file(path: str, pos: np.ndarray, bonds: np.ndarray, d: float) -> np.ndarray:
+    """(M,) bool: the bonds whose midpoints (m) are listed in the text file ``path`` (rows "x y z").
+
+    Every listed midpoint must be within 1e-3 d of one bond's midpoint of this
+    packing, else GeometryError (the file belongs to another lattice).
+    """
+    from scipy.spatial import cKDTree
+
+    try:
+        mids = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise GeometryError(f"bonds.weak_file {path}: cannot be read ({exc})") from None
+    if mids.size == 0:
+        return np.zeros(len(bonds), dtype=bool)
+    if mids.shape[1] != 3:
+        raise GeometryError(f"bonds.weak_file {path}: rows of 3 numbers (x y z of a bond midpoint) expected, "
+                            f"found {mids.shape[1]}")
+    own = 0.5 * (pos[bonds[:, 0]] + pos[bonds[:, 1]])
+    dist, idx = cKDTree(own).query(mids)
+    bad = dist > 1e-3 * d
+    if bad.any():
+        k = int(np.argmax(dist))
+        raise GeometryError(f"bonds.weak_file {path}: {int(bad.sum())} of {len(mids)} midpoints match no bond of "
+                            f"this packing (e.g. {mids[k].tolist()}, {dist[k]:.3g} m from the nearest): "
+                            "the file belongs to another lattice")
+    weak = np.zeros(len(bonds), dtype=bool)
+    weak[idx] = True
+    return weak
+
+
+def write_weak_file(path, midpoints: np.ndarray, source: str) -> None:
+    """Write bond midpoints (m, (n, 3), model frame) as a bonds.weak_file."""
+    np.savetxt(path, np.asarray(midpoints, dtype=float), fmt="%.6f",
+               header=f"weak bonds (porosity): x y z of each bond's midpoint, m, model frame; from {source}")
 
 
 def weak_bonds(n_bonds: int, porosity: float, seed: int) -> np.ndarray:
@@ -256,7 +317,7 @@ def packing_from_positions(cfg: Config, positions: np.ndarray, bonds: np.ndarray
     if fixed is not None:
         sets["fixed"] = np.asarray(fixed, dtype=bool)
     return Packing(pos, d, particle_mass(cfg.ice.density, d), bonds, length0, sets, geom, cfg.particles.lattice,
-                   size=cfg.particles.diameter, weak=weak_bonds(len(bonds), cfg.bonds.porosity, cfg.run.seed))
+                   size=cfg.particles.diameter, weak=_weak(cfg, pos, bonds, d))
 
 
 def _diameter_for_layers(thickness: float, layers: int, lattice: str) -> float:

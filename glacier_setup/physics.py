@@ -204,6 +204,18 @@ def critical_time_step(stiff: BeamStiffness, mass: float, diameter: float, latti
     return math.sqrt(2.0) * best
 
 
+def spring_critical_time_step(mass: float, stiffness: float, damping_factor: float = 0.0) -> float:
+    """Critical step (s) of the leapfrog/central-difference scheme for a mass on a linear spring and dashpot.
+
+    dt_c = (2 / omega) (sqrt(1 + f^2) - f), omega = sqrt(k / m), f the damping
+    factor (1 = critical; Belytschko, Liu & Moran, Nonlinear Finite Elements,
+    section 6.3, the stable step with viscous damping). For f = 0 it is 2 / omega.
+    Used for HiDEM's bed spring (bed.contact = "spring").
+    """
+    omega = math.sqrt(stiffness / mass)
+    return 2.0 / omega * (math.sqrt(1.0 + damping_factor ** 2) - damping_factor)
+
+
 def drag_time_step_limit(mass: float, max_coefficient: float) -> float:
     """Largest step (s) for explicit linear drag: C dt / m <= 1 (no overshoot, stable)."""
     return math.inf if max_coefficient <= 0 else mass / max_coefficient
@@ -271,16 +283,20 @@ def hertz_force(delta, young: float, poisson: float, radius1: float, radius2: fl
 # Gravity, buoyancy and drag (seed eq. S1, section 1.2)
 # --------------------------------------------------------------------------
 
-def submerged_fraction(z, sea_level: float, layer_spacing: float):
+def submerged_fraction(z, sea_level: float, layer_spacing: float, profile: str = "layer"):
     """Fraction of a particle's cell below sea level (1).
 
-    Each particle stands for a horizontal slab of height h (the layer
-    spacing) centred on it; the fraction is clip((sea - (z - h/2)) / h, 0, 1).
-    This linear smoothing over one layer makes the summed buoyancy of a
-    column exactly proportional to its submerged depth (HiDEM uses a step at
-    the centre instead).
+    ``profile = "layer"``: each particle stands for a horizontal slab of height
+    h (the layer spacing) centred on it; the fraction is
+    clip((sea - (z - h/2)) / h, 0, 1). This linear smoothing over one layer
+    makes the summed buoyancy of a column exactly proportional to its
+    submerged depth. ``"step"``: HiDEM v2.1.1's (wave2.f90), 1 where the centre
+    is below sea level (z < sea), else 0.
     """
-    return np.clip((sea_level - (np.asarray(z, dtype=float) - 0.5 * layer_spacing)) / layer_spacing, 0.0, 1.0)
+    z = np.asarray(z, dtype=float)
+    if profile == "step":
+        return (z < sea_level).astype(float)
+    return np.clip((sea_level - (z - 0.5 * layer_spacing)) / layer_spacing, 0.0, 1.0)
 
 
 def buoyancy_force(fraction, mass: float, g: float, rho_ice: float, rho_water: float):

@@ -289,3 +289,34 @@ def test_missing_and_unreadable_files(tmp_path, make_config):
     binary.write_bytes(bytes(range(256)) * 4)
     with pytest.raises(GridError):
         read_hidem(binary)
+
+
+def _stepped_bed(nx=31, h=5.0, step_at=20):
+    """A flat bed at 1 m with a 1 m step up from grid node ``step_at`` on (a HiDEM-style ice-free edge)."""
+    from glacier_setup.geometry import Geometry
+
+    x = np.arange(nx) * h
+    y = np.arange(11) * h
+    X, _ = np.meshgrid(x, y)
+    bed = np.where(X >= x[step_at], 2.0, 1.0)
+    ones = np.ones_like(bed)
+    return Geometry(x, y, bed + 50.0, bed, bed, ones, ones.astype(bool), kind="grid")
+
+
+@pytest.mark.parametrize("d", [5.0, 5.6125, 7.0])
+def test_bed_mesh_keeps_a_step_of_the_raster_where_the_raster_has_it(d):
+    """The facets of the bed use the raster's own nodes, so the bed rises only inside the raster cell of the step
+    (a mesh of particle spacing put the rise up to a facet early and pushed the particles next to it into the bed)."""
+    from glacier_setup.geometry import bed_mesh
+
+    g = _stepped_bed()
+    X, Y, Z = bed_mesh(g, d)
+    inside = (X[0] > g.x[0]) & (X[0] < g.x[-1])
+    assert set(np.round(X[0][inside], 9)) <= set(np.round(g.x, 9))      # raster nodes only
+    xs = X[0]
+    k = int(np.searchsorted(xs, g.x[20]))                               # the node where the step is
+    assert Z[0, k] == 2.0 and Z[0, k - 1] == 1.0 and xs[k - 1] >= g.x[20] - max(d, 5.0)
+    step = max(1, int(np.floor(d / 5.0)))
+    assert np.allclose(np.diff(xs[1:-1])[:-1], step * 5.0)               # every k-th node, k = floor(d / spacing)
+    assert xs[0] == pytest.approx(g.x[0] - 2 * d) and xs[-1] == pytest.approx(g.x[-1] + 2 * d)   # the pad ring
+    assert Z[0, 0] == 1.0 and Z[0, -1] == 2.0                           # it continues the edge values

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -53,7 +54,8 @@ def test_hidem_geometry_with_count_line_builds_a_scene_with_flow_along_y(tmp_pat
                       "particles.diameter=5.0", "particles.min_layers=3", "water.sea_level=34")
     pk = build_packing(cfg)
     ext = pk.positions.max(axis=0) - pk.positions.min(axis=0)
-    assert ext[0] > 150 and ext[1] < 65  # the 160 m long side now runs along x
+    # the 160 m long side now runs along x; across, 60 m of ice plus at most one 5 m cell of interpolated edge per side
+    assert ext[0] > 150 and ext[1] < 70
 
 
 def test_plain_export_writes_the_count_line_first(tmp_path):
@@ -185,3 +187,151 @@ def test_converted_size_matches_hidems_scale_to_its_particle_count(tmp_path):
     volume = 60.0 * 160.0 * 60.0
     assert pk.n_particles == pytest.approx(volume / 5.0 ** 3, rel=0.2)
     assert math.isclose(pk.size, 5.0)
+
+
+def write_tiny_case(folder):
+    """HiDEM's 'tiny' reference case: a 100 m x 200 m x 60 m slab (flow along +y), Scale = Grid = 5 m, a 20 m
+    ice-free buffer; base 3.9 m, bed 1.468503 m = b/2 - s/2 (b = 2^(2/3) s, the cubic FCC cell)."""
+    b = 2.0 ** (2.0 / 3.0) * 5.0
+    bed, base = b / 2 - 2.5, 3.9
+    rows = []
+    for y in np.arange(-20.0, 222.5, 5.0):
+        for x in np.arange(-20.0, 122.5, 5.0):
+            ice = 0.0 <= x <= 100.0 and 0.0 <= y <= 200.0
+            rows.append((x, y, base + 60.0 if ice else bed, base if ice else bed, bed, 1000.0))
+    with open(folder / "geom.dat", "w") as fh:
+        fh.write(f"{len(rows)}\n")
+        fh.writelines(" ".join(f"{v:.6f}" for v in r) + "\n" for r in rows)
+    (folder / "inp.dat").write_text('Run Name = "tiny"\nGeometry File = "geom.dat"\nWater Line = 33.9\nGrid = 5.0\n'
+                                    'Scale = 5.0\nNo Timesteps = 8000\nDensity = 900.0\nMax Load = 0.0002\n'
+                                    'Fixed Inflow Margin = F\nFracture After Time = 0.4\n')
+
+
+def test_imported_case_holds_hidems_own_lattice(tmp_path):
+    """HiDEM v2.1.1 (measured on this case, glas.f90's placement, 2 ranks) made 10 000 particles, 16 layers of 625
+    at z = 3.9685 ... 63.496 m, x 2.937 ... 98.181 m, y 2.937 ... 197.394 m in its frame, and 55 191 bonds. The
+    import (particles.anchor = "hidem_v2") must make the same lattice; the turn to this model's frame is x = Y,
+    y = -X. The bottom layer then starts touching the bed's contact surface (bed + s/2, HiDEM's spring onset)."""
+    write_tiny_case(tmp_path)
+    over, _ = config_from_inp(tmp_path / "inp.dat")
+    cfg = load_config(None, [], extra=over)
+    pk = build_packing(cfg)
+    assert (pk.n_particles, pk.n_bonds) == (10000, 55191)
+    X, Y, Z = -pk.positions[:, 1], pk.positions[:, 0], pk.positions[:, 2]
+    for got, lo, hi in ((X, 2.937, 98.181), (Y, 2.937, 197.394), (Z, 3.9685, 63.496)):
+        assert got.min() == pytest.approx(lo, abs=2e-3) and got.max() == pytest.approx(hi, abs=2e-3)
+    assert len(np.unique(np.round(Z, 3))) == 16
+    gap = Z.min() - 0.5 * cfg.sphere_diameter - (2.0 ** (2.0 / 3.0) * 2.5 - 2.5 + cfg.bed.contact_offset)
+    assert abs(gap) < 1e-9
+
+
+def test_default_anchor_rests_the_lattice_on_the_base_instead(tmp_path):
+    """With particles.anchor = "base" the lowest spheres rest on the ice base (z = base + R), and the same file
+    then leaves a gap to the bed below HiDEM's first plane, which `hidem check` reports as a warning."""
+    from glacier_setup.sanity import scene_findings
+
+    write_tiny_case(tmp_path)
+    over, _ = config_from_inp(tmp_path / "inp.dat")
+    over.update({"particles.anchor": "base", "bed.contact_offset": 0.0})
+    cfg = load_config(None, [], extra=over)
+    pk = build_packing(cfg)
+    assert pk.positions[:, 2].min() == pytest.approx(3.9 + 0.5 * cfg.sphere_diameter)
+    found = [f.message for f in scene_findings(cfg, pk)]
+    assert any("starts above the bed" in m for m in found), found
+
+
+def test_hidem_placement_is_refused_where_it_is_not_defined(make_config):
+    """HiDEM's placement is defined on its raster with an FCC lattice: elsewhere it is a config error."""
+    from glacier_setup.config import ConfigError
+
+    with pytest.raises(ConfigError, match="particles.anchor"):
+        make_config("particles.anchor=hidem_v2")
+
+
+# ---------------------------------------------------------------- against a run of HiDEM v2.1.1 itself
+
+REF = Path(__file__).parent / "data" / "hidem_v2.1.1_ref_short.tar.xz"
+
+
+@pytest.fixture(scope="module")
+def hidem_ref(tmp_path_factory):
+    """The stored HiDEM v2.1.1 run (tests/data/README.md), unpacked."""
+    import tarfile
+
+    d = tmp_path_factory.mktemp("hidem_ref")
+    with tarfile.open(REF) as tar:
+        members = tar.getmembers()
+        assert all(m.isfile() or m.isdir() for m in members) and not any(
+            m.name.startswith("/") or ".." in Path(m.name).parts for m in members)   # plain files, inside d
+        tar.extractall(d, members=members)
+    return d
+
+
+def test_the_stored_hidem_run_reads_as_hidem_reported_it(hidem_ref):
+    """postprocess.hidem_output reads HiDEM's own files: 2850 particles, 14 963 bonds, 1454 weak at the start,
+    32 broken by 0.4 s of which 31 weak, kinetic energy peaking at 3.055e7 J at 0.19 s (HiDEM's LOG and
+    records, tests/data/README.md)."""
+    from postprocess.hidem_output import read_run
+
+    r = read_run(hidem_ref / "ref_short", hidem_ref / "ref_short_t0")
+    assert (r.n_particles, r.n_bonds, int(r.weak.sum())) == (2850, 14963, 1454)
+    assert (int(r.broken.sum()), int((r.broken & r.weak).sum())) == (32, 31)
+    k = int(np.argmax(r.kinetic_energy))
+    assert r.kinetic_energy[k] == pytest.approx(3.0546e7, rel=1e-3) and r.time[k] == pytest.approx(0.19, abs=2e-3)
+
+
+def test_import_builds_the_very_lattice_hidem_built(hidem_ref, tmp_path):
+    """`hidem import-hidem` on HiDEM's input file gives HiDEM's particles at HiDEM's positions (to its 1e-6 m
+    print precision, after the turn x = Y, y = -X) and its bonds; with --initial also its weak bonds."""
+    from postprocess.hidem_compare import _to_model_frame, pair_particles
+    from postprocess.hidem_output import read_run
+
+    out = tmp_path / "ref.toml"
+    p = hidem("import-hidem", hidem_ref / "ref_short" / "inp.dat", "--initial", hidem_ref / "ref_short_t0",
+              "--out", out, check=True)
+    assert "weak bonds are HiDEM's own (1454 of 14963" in p.stdout
+    cfg = load_config(out)
+    pk = build_packing(cfg)
+    r = read_run(hidem_ref / "ref_short_t0")
+    xh = _to_model_frame(r.x0)
+    idx = pair_particles(pk.positions, xh, 1e-5)
+    assert np.max(np.linalg.norm(pk.positions - xh[idx], axis=1)) < 1e-5
+    inv = np.empty_like(idx)
+    inv[idx] = np.arange(len(idx))
+    theirs = {tuple(sorted(b)) for b in inv[r.bonds].tolist()}
+    assert theirs == {tuple(b) for b in np.sort(pk.bonds, axis=1).tolist()}
+    weak_theirs = {tuple(sorted(b)) for b in inv[r.bonds[r.weak]].tolist()}
+    assert weak_theirs == {tuple(b) for b in np.sort(pk.bonds[pk.weak], axis=1).tolist()}
+
+
+@pytest.mark.slow
+@pytest.mark.yade
+def test_a_run_of_the_imported_case_follows_hidems_own(hidem_ref, tmp_path):
+    """The imported case run here against HiDEM's run of it (same lattice, bonds, weak bonds, bed spring, step
+    buoyancy; HiDEM's contact law, beam formulation and cube inertia are not reproduced): the final
+    displacement field within 10 % rms of HiDEM's (measured 2 %), the kinetic-energy peak within 10 % and
+    0.01 s (measured 2 %, 0.005 s), the broken bonds within a factor 2 and at least 60 % of HiDEM's broken bonds
+    broken here too (measured 28 of HiDEM's 32, all 28 among HiDEM's)."""
+    from postprocess.hidem_compare import compare
+
+    cfg = tmp_path / "ref.toml"
+    hidem("import-hidem", hidem_ref / "ref_short" / "inp.dat", "--initial", hidem_ref / "ref_short_t0",
+          "--out", cfg, check=True)
+    hidem("run", cfg, "--out", tmp_path / "run", "--no-progress", "--quiet", check=True, timeout=1800)
+    c = compare(tmp_path / "run", hidem_ref / "ref_short", hidem_ref / "ref_short_t0")
+    assert c.particles[0] == c.particles[1] and c.bonds[0] == c.bonds[1] and c.weak_bonds[0] == c.weak_bonds[1]
+    assert c.displacement_rel_diff < 0.10
+    assert c.ke_peak[0] == pytest.approx(c.ke_peak[1], rel=0.10)
+    assert abs(c.ke_peak_time[0] - c.ke_peak_time[1]) <= 0.01
+    assert 0.5 * c.broken_bonds[1] <= c.broken_bonds[0] <= 2.0 * c.broken_bonds[1]
+    assert c.broken_in_both >= 0.6 * c.broken_bonds[1]
+
+
+def test_the_key_table_of_the_docs_is_the_one_the_code_uses():
+    """docs/hidem.md lists every HiDEM key as glacier_setup.hidem.KEYS converts it (regenerate the block between
+    the keys markers with `hidem import-hidem --keys`)."""
+    from glacier_setup.hidem import hidem_keys_markdown
+
+    text = (Path(__file__).parent.parent / "docs" / "hidem.md").read_text()
+    block = text.split("<!-- keys:start -->\n")[1].split("\n<!-- keys:end -->")[0]
+    assert block == hidem_keys_markdown()

@@ -110,6 +110,25 @@ def test_critical_time_step_grows_linearly_with_particle_size():
     assert b / a == pytest.approx(5.0, rel=1e-12)
 
 
+def test_spring_critical_step_is_where_the_leapfrog_oscillator_starts_to_grow():
+    """A mass on a spring and dashpot, stepped as the bed spring is (the force from this step's position and the
+    last half-step velocity, then v += F dt / m, x += v dt): bounded below dt_c = (2/omega)(sqrt(1 + f^2) - f),
+    growing above. Amplitude after 3000 steps: within 10 x at 0.9 dt_c, beyond 1e3 at 1.05 dt_c."""
+    m, k = 3.0, 7.0e4
+
+    def amplitude(dt, f):
+        c = 2 * f * math.sqrt(m * k)
+        x, v = 1.0, 0.0
+        for _ in range(3000):
+            v += (-k * x - c * v) * dt / m
+            x += v * dt
+        return abs(x) + abs(v) * math.sqrt(m / k)
+
+    for f in (0.0, 0.5, 1.0):
+        dtc = ph.spring_critical_time_step(m, k, f)
+        assert amplitude(0.9 * dtc, f) < 10.0 and not amplitude(1.05 * dtc, f) < 1e3, f   # (overflow: nan)
+
+
 def test_drag_step_limit_is_where_explicit_drag_stops_overshooting():
     """v_(n+1) = v_n (1 - C dt/m): monotone decay for dt <= m/C, sign flips beyond (explicit Euler of v' = -C v/m)."""
     m, C = 5000.0, 4000.0

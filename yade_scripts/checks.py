@@ -176,6 +176,21 @@ def resolution_errors(rs) -> list:
 _CAL_HCP = ("calibration", dict(lattice="hcp", relax_tol=1e-9))
 _CAL_FCC = ("calibration", dict(lattice="fcc", reps=[4, 4, 4], relax_tol=1e-9))
 _FLOAT = ("floating", {})
+_CAL_POROUS = ("calibration", dict(lattice="hcp", reps=[8, 4, 3], relax_tol=1e-9, porosity=0.1))
+_CAL_INTACT = ("calibration", dict(lattice="hcp", reps=[8, 4, 3], relax_tol=1e-9))
+_TENSION_POROUS = ("tension_periodic", dict(lattice="hcp", reps=[8, 4, 3], strain_rate=1e-3, porosity=0.1))
+_TENSION_INTACT = ("tension_periodic", dict(lattice="hcp", reps=[8, 4, 3], strain_rate=1e-3))
+
+
+def _emt_central(q: float) -> float:
+    """Effective-medium modulus ratio of a diluted central-force lattice over the affine value (1).
+
+    Bond fraction q kept of a lattice of coordination z = 12 in 3-D: E/E0 = (q - q*)/(1 - q*), q* = 2 x 3 / z
+    = 1/2 (Feng, Thorpe and Garboczi 1985, Phys. Rev. B 31, 276); over the affine E/E0 = q. Beams add bending
+    stiffness, so this is the soft end of the expected range.
+    """
+    return (q - 0.5) / 0.5 / q
+
 _TENSION = ("tension", dict(size=[20, 6, 6], strain_rate=6e-4))
 _EARLY = ("tension", dict(size=[20, 6, 6], strain_rate=6e-4, after_time=0.8, duration=1.0))
 _CANT = ("cantilever", dict(periodic_width=True, width=2, depth=6, span=48))
@@ -210,6 +225,16 @@ CHECKS: list[Check] = [
     Check("cal_nu_fcc", "Elastic constants (calibration)", "Poisson's ratio, FCC (cube axes)", (_CAL_FCC,),
           lambda rs: rs[0]["nu_xy"], lambda rs: affine_moduli("fcc", DEFAULTS.bonds.beam_width ** 2)["nu_xy"],
           Tolerance("abs", 0.01), "C12 / (C11 + C12), affine theory", "lattice theory", d=1.0),
+    Check("porous_E", "Elastic constants (calibration)",
+          "HCP with 10 % weak bonds (bonds.porosity): E_x / E_x of the intact lattice", (_CAL_POROUS, _CAL_INTACT),
+          lambda rs: rs[0]["E_x"] / rs[1]["E_x"], lambda rs: 1.0 - rs[0]["weak_fraction"],
+          Tolerance("range", (round(_emt_central(0.9), 3), 1.0), scaled=True),
+          "between the affine bound 1 - f (f: weak fraction) and the central-force effective medium "
+          "(q - 1/2)/(1/2), q = 1 - f", "Voigt bound; Feng, Thorpe & Garboczi 1985", report=True, d=1.0),
+    Check("porous_nu", "Elastic constants (calibration)", "HCP with 10 % weak bonds: nu_xy - nu_xy intact",
+          (_CAL_POROUS, _CAL_INTACT), lambda rs: rs[0]["nu_xy"] - rs[1]["nu_xy"], lambda rs: 0.0,
+          Tolerance("abs", 0.03), "random dilution of all bond directions alike keeps nu (to first order in f)",
+          "effective-medium theory (isotropic dilution)", report=True, d=1.0),
     Check("block_E", "Elastic constants (calibration)", "Finite 16 x 8 x 8 block, E along x",
           (("uniaxial_block", dict(size=[16, 8, 8], axis=0)),), lambda rs: rs[0]["E_block"], lambda rs: E,
           Tolerance("range", (0.90, 1.0), scaled=True),
@@ -244,7 +269,7 @@ CHECKS: list[Check] = [
           lambda rs: cantilever_theory(rs[0], False), Tolerance("range", (0.9, 1.2), scaled=True),
           "as above with E' = E; free faces soften the section", "finite-size effect", tier="slow", report=True, d=1.0),
     Check("dt_half", "Bending", "Static deflection at dt/2 against dt", (_CANT4_HALF, _CANT4),
-          lambda rs: rs[0]["deflection"] if rs[0]["dt"] == 0.5 * rs[1]["dt"] else float("nan"),
+          lambda rs: rs[0]["deflection"] if abs(rs[0]["dt"] / rs[1]["dt"] - 0.5) < 1e-9 else float("nan"),
           lambda rs: rs[1]["deflection"], Tolerance("rel", 0.01),
           "a static answer does not depend on the step", "consistency of the integrator", tier="slow", d=1.0),
     Check("resolution", "Bending", "32 m x 4 m strip at d = 1, 0.7, 0.5 m: error change, finest - coarsest",
@@ -266,6 +291,13 @@ CHECKS: list[Check] = [
           lambda rs: rs[0]["peak_stress"] if rs[0]["broken_at_end"] > 0 else float("nan"),
           lambda rs: theory.lattice_failure_stress(E, EPS_C, "fcc"), Tolerance("rel", 0.10),
           "as above ((1 - nu)/2 per bond)", "seed eq. S2; lattice geometry", d=1.0),
+    Check("tension_porous", "Strength",
+          "HCP with 10 % weak bonds: (strength / intact strength) / (E / intact E)",
+          (_TENSION_POROUS, _TENSION_INTACT, _CAL_POROUS, _CAL_INTACT),
+          lambda rs: (rs[0]["peak_stress"] / rs[1]["peak_stress"]) / (rs[2]["E_x"] / rs[3]["E_x"]),
+          lambda rs: 1.0, Tolerance("below", 1.0),
+          "bonds next to a weak bond carry more than the mean strain: the strength falls by more than the modulus",
+          "strain concentration at defects (HiDEM's porosity weakens the ice)", report=True, d=1.0),
     Check("tension_block", "Strength", "Finite 20 x 6 x 6 block pulled by its ends", (_TENSION,),
           lambda rs: rs[0]["peak_stress"], lambda rs: E * EPS_C, Tolerance("range", (0.75, 1.02), scaled=True),
           "E eps_c (bulk); corners at the grips concentrate strain", "finite-size effect", report=True, d=1.0),
@@ -294,6 +326,21 @@ CHECKS: list[Check] = [
     Check("buoyancy", "Drag and buoyancy", "Buoyant acceleration of a submerged particle", (("buoyancy_rise", {}),),
           lambda rs: rs[0]["acceleration"], lambda rs: theory.buoyant_acceleration(RHO, RHO_W, G),
           Tolerance("rel", 0.01), "g (rho_w / rho_i - 1)", "seed eq. S1", d=2.0),
+    Check("bed_spring_rest", "Bed", "HiDEM's bed spring, critically damped (f = 1): rest penetration / (m g / k)",
+          (("bed_spring", dict(damping=1.0)),), lambda rs: rs[0]["final_penetration"],
+          lambda rs: rs[0]["mass"] * rs[0]["g"] / rs[0]["stiffness"], Tolerance("rel", 0.01),
+          "p = m g / k (statics)", "HiDEM v2.1.1 wave2.f90 bed spring", d=2.0),
+    Check("bed_spring_overshoot", "Bed", "The same: largest penetration / rest penetration (no overshoot)",
+          (("bed_spring", dict(damping=1.0)),), lambda rs: rs[0]["max_penetration"] / rs[0]["final_penetration"],
+          lambda rs: 1.0, Tolerance("rel", 0.01), "critical damping: p(t) = p_s (1 - (1 + omega t) e^(-omega t))",
+          "damped oscillator", d=2.0),
+    Check("bed_spring_period", "Bed", "Undamped bed spring (f = 0): period", (("bed_spring", dict(damping=0.0)),),
+          lambda rs: rs[0]["period"], lambda rs: rs[0]["period_expected"], Tolerance("rel", 0.01),
+          "T = 2 pi sqrt(m / k)", "harmonic oscillator", d=2.0),
+    Check("bed_spring_drop", "Bed", "Undamped bed spring: largest penetration / (2 m g / k)",
+          (("bed_spring", dict(damping=0.0)),), lambda rs: rs[0]["max_penetration"],
+          lambda rs: 2 * rs[0]["mass"] * rs[0]["g"] / rs[0]["stiffness"], Tolerance("rel", 0.01),
+          "released at the onset from rest: p_max = 2 m g / k", "energy conservation", d=2.0),
     Check("drag_profile", "Drag and buoyancy", "Drag profile across bed zone and waterline (error / jump)",
           (("drag_profile", dict(d=2.0, bed_z=-30.0, friction=1.0e9)),), _drag_profile_error, lambda rs: 0.0,
           Tolerance("abs", 0.05), "piecewise linear zones", "seed 1.2", d=2.0),

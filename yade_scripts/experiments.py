@@ -145,7 +145,8 @@ def calibration(lattice: str = "hcp", d: float = 1.0, reps=(6, 4, 3), strain: fl
                 C3=C3.tolist(), relax_steps=relax_steps,
                 E_x=mod["E_x"], E_y=mod["E_y"], E_z=mod["E_z"], nu_xy=mod["nu_xy"], nu_xz=mod["nu_xz"],
                 nu_zx=mod["nu_zx"], E_x_affine=aff["E_x"] * kn_over_d, E_z_affine=aff["E_z"] * kn_over_d,
-                shear_ratio=sim.stiff.shear_ratio)
+                shear_ratio=sim.stiff.shear_ratio, porosity=porosity,
+                weak_fraction=float(pk.weak.mean()) if pk.n_bonds else 0.0)
 
 
 def _linear_slope(x: np.ndarray, u: np.ndarray) -> float:
@@ -336,12 +337,12 @@ def cantilever(d: float = 1.0, span: int = 48, width: int = 4, depth: int = 6, l
     omega1 = 3.516 * math.sqrt(cfg0.ice.young * I / (cfg0.ice.density * A * L ** 4))
     m = ph.particle_mass(cfg0.ice.density, d)
     air = 2.0 * omega1 * m / d ** 2  # per particle C = air d^2 = 2 m omega_1 (critical for mode 1)
-    cfg = config(f"particles.diameter={d}", "damping.mode=contact", f"drag.air={air}")
+    # the step through the config (not a later set_dt): the phase switch re-applies the run's step
+    cfg = config(f"particles.diameter={d}", "damping.mode=contact", f"drag.air={air}",
+                 f"run.dt_safety={0.5 * dt_factor}")
     fixed = x < x.min() + 1.5 * d
     pk = packing_from_positions(cfg, pos, fixed=fixed, boxsize=box)
     sim = _sim(cfg, pk, periodic_cell=box)
-    if dt_factor != 1.0:
-        sim.set_dt(sim.dt * dt_factor)
     tip = np.flatnonzero(x > x.max() - 0.5 * d)
     sim.set_loads(tip, np.tile([0.0, 0.0, -load / len(tip)], (len(tip), 1)))
     deflect = lambda: -float((sim.state.get()["pos"][tip, 2] - pos[tip, 2]).mean())  # noqa: E731
@@ -576,6 +577,34 @@ def buoyancy_rise(d: float = 2.0, depth: float = 20.0, duration: float = 0.5) ->
     force = float(sim.O.forces.permF(0)[2])
     return dict(d=d, acceleration=acc, g=cfg.gravity.g, rho_i=cfg.ice.density, rho_w=cfg.water.density,
                 perm_force=force, mass=pk.mass)
+
+
+def bed_spring(d: float = 2.0, damping: float = 1.0, stiffness: float = 1.0e8, periods: float = 3.0) -> dict:
+    """One particle on HiDEM's bed spring (bed.contact = "spring"), released at rest where the spring starts.
+
+    Its centre height z(t) above the onset is recorded (no drag, no water): the
+    penetration p = onset - z of a spring-dashpot oscillator m p'' = m g - k p - c p'
+    with c = 2 f sqrt(m k).
+    """
+    cfg = _load([f"particles.diameter={d}", "bed.kind=flat", "bed.z=0", "bed.contact=spring",
+                 f"bed.spring_stiffness={stiffness}", f"bed.spring_damping={damping}", "water.enabled=false",
+                 "drag.air=0", "drag.water=0", "fracture.enabled=false", "fracture.after_time=0",
+                 "damping.mode=contact", "run.duration=1", "run.output_interval=1"])
+    onset = cfg.bed.z + cfg.bed.contact_offset + 0.5 * d
+    pk = packing_from_positions(cfg, np.array([[0.0, 0.0, onset]]), bonds=np.zeros((0, 2), np.int64))
+    sim = _sim(cfg, pk)
+    T = 2 * math.pi * math.sqrt(pk.mass / stiffness)
+    ts, ps = [], []
+    while sim.time < periods * T:
+        sim.advance()
+        ts.append(sim.time)
+        ps.append(onset - float(sim.state.get()["pos"][0, 2]))
+    ts, ps = np.array(ts), np.array(ps)
+    peaks = [k for k in range(1, len(ps) - 1) if ps[k] >= ps[k - 1] and ps[k] > ps[k + 1]]
+    return dict(d=d, mass=pk.mass, stiffness=stiffness, damping=damping, g=cfg.gravity.g, dt=sim.dt,
+                period_expected=T, max_penetration=float(ps.max()), final_penetration=float(ps[-1]),
+                period=float(np.mean(np.diff(ts[peaks]))) if len(peaks) >= 2 else float("nan"),
+                bed_bodies=len(sim.bed_ids))
 
 
 def drag_profile(d: float = 2.0, bed_z: float = -30.0, friction: float = 1.0e9, n: int = 61) -> dict:
@@ -924,7 +953,7 @@ def advance_path(config_path: str = "configs/bench_block.toml", overrides=(), st
 # --------------------------------------------------------------------------
 
 EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
-                                       collision, drag_decay, buoyancy_rise, drag_profile, bond_pull, bond_rotate,
+                                       collision, drag_decay, buoyancy_rise, bed_spring, drag_profile, bond_pull, bond_rotate,
                                        notched_plate, long_stability, scene_bonds, state_layer_leak, advance_path,
                                        shear_slip, rigid_rotation)}
 

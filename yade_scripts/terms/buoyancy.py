@@ -4,7 +4,8 @@ Gravity -m g acts on every particle through NewtonIntegrator's ``gravity``.
 Buoyancy is a permanent force (``O.forces.setPermF``) of
 f m g rho_w / rho_i upwards, with f the submerged fraction of the particle's
 cell (:func:`glacier_setup.physics.submerged_fraction`: linear over one layer
-spacing across sea level), so that a fully submerged particle feels
+spacing across sea level, or HiDEM's step at the centre with
+``water.buoyancy = "step"``), so that a fully submerged particle feels
 (rho_w - rho_i) g V with V = m / rho_i, the cell volume. The fractions are
 re-evaluated from the positions every ``drag.update_interval`` steps; only
 particles whose force changed are written. Constant external loads of
@@ -47,7 +48,7 @@ class Buoyancy(Term):
         cfg = self.cfg
         if cfg.water.enabled:
             z = self.sim.state.get().pos[:, 2]
-            sub = ph.submerged_fraction(z, cfg.water.sea_level, self.sim.pk.layer_spacing)
+            sub = ph.submerged_fraction(z, cfg.water.sea_level, self.sim.pk.layer_spacing, cfg.water.buoyancy)
         else:
             sub = np.zeros(self.sim.N)
         changed = np.flatnonzero(sub != self.submerged)
