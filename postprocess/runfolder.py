@@ -102,6 +102,16 @@ def _h5_atomic(path: Path, fill) -> None:
     os.replace(tmp, path)
 
 
+def _copy_group(src):
+    """A filler for _h5_atomic that copies HDF5 group ``src`` (attributes and members) into the new file."""
+    def fill(g):
+        for k, v in src.attrs.items():
+            g.attrs[k] = v
+        for k in src:
+            src.copy(k, g)
+    return fill
+
+
 class RunWriter:
     """Writes ``run.h5`` crash-safely (see the module docstring).
 
@@ -143,6 +153,44 @@ class RunWriter:
 
         _h5_atomic(self.frames_dir / f"{index:06d}.h5", fill)
         self.frames = [fr for fr in self.frames if fr[0] < index] + [(index, float(time))]
+
+    def unpack(self) -> list:
+        """Make the folder writable again after consolidation (a run that goes on: extended or branched).
+
+        A consolidated ``run.h5`` (a finished run) is split back into
+        ``static.h5`` and ``frames/NNNNNN.h5`` (each written aside and renamed);
+        an index ``run.h5`` is left as it is. Returns [(index, time)] of the frames.
+        """
+        import h5py
+
+        self.frames_dir.mkdir(parents=True, exist_ok=True)
+        path = self.dir / "run.h5"
+        if (self.dir / "static.h5").exists() or not path.exists():
+            self.frames = existing_frames(self.dir)
+            return self.frames
+        with h5py.File(path, "r") as f:
+            def fill_static(g):
+                f.copy("particles", g)
+                b = g.create_group("bonds")
+                for k in f["bonds"]:
+                    if k != "broken_time":
+                        f.copy(f"bonds/{k}", b)
+
+            _h5_atomic(self.dir / "static.h5", fill_static)
+            frames = []
+            for name in sorted(f["frames"]):
+                src = f["frames"][name]
+                _h5_atomic(self.frames_dir / f"{name}.h5", _copy_group(src))
+                frames.append((int(name), float(src.attrs["time"])))
+        self.frames = frames
+        return frames
+
+    def copy_frames_from(self, parent: "RunData", count: int) -> None:
+        """Take the first ``count`` frames of another run (a branch starts with its parent's history)."""
+        names = parent.frame_names()[:count]
+        for name in names:
+            _h5_atomic(self.frames_dir / f"{int(name):06d}.h5", _copy_group(parent.h5["frames"][name]))
+        self.frames = [(int(n), float(parent.h5["frames"][n].attrs["time"])) for n in names]
 
     def truncate_frames(self, last_index: int) -> None:
         """Forget frames after ``last_index`` (resume from a checkpoint)."""
@@ -207,6 +255,20 @@ class RunWriter:
 # --------------------------------------------------------------------------
 # Reading
 # --------------------------------------------------------------------------
+
+def existing_frames(run_dir: Path) -> list:
+    """[(index, time)] of the frame files frames/NNNNNN.h5 that can be read."""
+    import h5py
+
+    out = []
+    for p in sorted((Path(run_dir) / "frames").glob("*.h5")):
+        try:
+            with h5py.File(p, "r") as f:
+                out.append((int(p.stem), float(f.attrs["time"])))
+        except (OSError, ValueError, KeyError):
+            continue
+    return out
+
 
 class FolderError(ValueError):
     """A folder that is not a usable run folder (missing, empty, foreign, incomplete); one line, exit 2."""

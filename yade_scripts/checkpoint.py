@@ -46,8 +46,13 @@ def save(sim, folder: Path, run_state: dict | None = None) -> None:
     np.savez(folder / "python.npz", **entries)
 
 
-def load(cfg, packing, folder: Path, log=None):
-    """Reopen a checkpoint; returns ``(simulation, run_state)``."""
+def load(cfg, packing, folder: Path, log=None, reconfigure: bool = False):
+    """Reopen a checkpoint; returns ``(simulation, run_state)``.
+
+    ``reconfigure``: ``cfg`` may differ from the configuration the checkpoint
+    was written with (a branch): the engines then take its schedules, order and
+    thresholds (:meth:`~yade_scripts.simulation.Simulation.reconfigure`).
+    """
     from .simulation import Simulation
 
     folder = Path(folder)
@@ -67,6 +72,8 @@ def load(cfg, packing, folder: Path, log=None):
         state = {k[len(prefix):]: v for k, v in data.items() if k.startswith(prefix)}
         if state:
             t.load_state_dict(state)
+    if reconfigure:
+        sim.reconfigure()
     sim.phase.begin()
     run_state = {k[4:]: v for k, v in data.items() if k.startswith("run.")}
     return sim, run_state

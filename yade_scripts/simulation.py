@@ -48,9 +48,11 @@ import numpy as np
 
 from glacier_setup import physics as ph
 from glacier_setup.config import Config
+from glacier_setup.geometry import bed_mesh
 from glacier_setup.packing import Packing
 
 from .terms.base import EngineInfo
+from .terms.bed import BedSpring
 from .terms.breakage import Breakage
 from .terms.buoyancy import Buoyancy
 from .terms.contacts import Contacts
@@ -124,6 +126,9 @@ class ModelPlan:
         self.inertia = ph.sphere_inertia(self.mass, d)
         self.stiff = ph.beam_stiffness(cfg.ice.young, d, cfg.bonds.beam_width, packing.lattice, cfg.ice.modulus_of)
         self.dt_critical = ph.critical_time_step(self.stiff, self.mass, d, packing.lattice)
+        if cfg.bed.kind != "none" and cfg.bed.contact == "spring":   # HiDEM's bed spring, when it is the stiffer
+            self.dt_critical = min(self.dt_critical, ph.spring_critical_time_step(
+                self.mass, cfg.bed.spring_stiffness, cfg.bed.spring_damping))
         # held particles: the upstream band (boundary.upstream_dofs blocked) and, with lateral = "fixed",
         # the margins (all blocked); self.fixed marks them all (run.h5 /particles/fixed)
         upstream = packing.sets["fixed"].copy()
@@ -143,12 +148,13 @@ class ModelPlan:
         self.buoyancy = Buoyancy(self)
         self.drag = Drag(self)
         self.drag.immobile = np.all(self.dof_free[:, :3] == 0.0, axis=1)  # no translation at all: no drag
+        self.bed_spring = BedSpring(self)
         self.breakage = Breakage(self)
         self.health = Health(self)
         self.output = Output(self)
         self.phase = Phase(self)
-        self.terms = [self.contacts, self.damping, self.buoyancy, self.drag, self.breakage, self.health,
-                      self.output, self.phase]
+        self.terms = [self.contacts, self.damping, self.buoyancy, self.drag, self.bed_spring, self.breakage,
+                      self.health, self.output, self.phase]
         self.dt_run = self.choose_dt(dt)
         self.damping.resolve_period(self.dt_run / self.dt_critical)
         self.breakage.resolve_period(self.dt_run / self.dt_critical)
@@ -187,7 +193,7 @@ class ModelPlan:
         return first + ["buoyancy", "drag_zones", "damped_pairs", "breakage", "health", "output", "phase"]
 
     def _mid_labels(self) -> list[str]:
-        return [] if self._damping_in_start() else ["pair_damping"]
+        return ([] if self._damping_in_start() else ["pair_damping"]) + ["bed_spring"]
 
     def _blocks(self):
         by = {lab: t for t in self.terms for lab in t.labels}
@@ -304,22 +310,15 @@ class Simulation(ModelPlan):
     def _build_bed(self) -> list[int]:
         cfg, O, utils = self.cfg, self.O, self.utils
         bed_mat = self.contacts.bed_mat
-        if cfg.bed.kind == "none":
+        if cfg.bed.kind == "none" or cfg.bed.contact == "spring":   # no bed, or HiDEM's spring (terms/bed.py)
             return []
+        lift = cfg.bed.contact_offset   # m, the contact surface above the bed (HiDEM's bed spring: Scale/2 - R)
         if cfg.bed.kind == "flat":
-            return [O.bodies.append(utils.wall(cfg.bed.z, axis=2, material=bed_mat))]
+            return [O.bodies.append(utils.wall(cfg.bed.z + lift, axis=2, material=bed_mat))]
         g = self.pk.geometry
-        # facets on a grid about one particle diameter fine (the bed seen by the particles)
-        d = self.pk.diameter
-        x0, x1 = g.x_range
-        y0, y1 = g.y_range
-        pad = 2.0 * d
-        nx = max(int(math.ceil((x1 - x0 + 2 * pad) / d)), 1)
-        ny = max(int(math.ceil((y1 - y0 + 2 * pad) / d)), 1)
-        xs = np.linspace(x0 - pad, x1 + pad, nx + 1)
-        ys = np.linspace(y0 - pad, y1 + pad, ny + 1)
-        X, Y = np.meshgrid(xs, ys)
-        Z = g.sample("bed", X, Y)
+        X, Y, Z = bed_mesh(g, self.pk.diameter)
+        Z = Z + lift
+        ny, nx = X.shape[0] - 1, X.shape[1] - 1
         facets = []
         for j in range(ny):
             for i in range(nx):
@@ -340,6 +339,19 @@ class Simulation(ModelPlan):
         engines += [by[lab] for lab in self._mid_labels()]
         engines += self.drag.level_engines()
         self.O.engines = engines + [self.newton]
+
+    def reconfigure(self) -> None:
+        """After loading a checkpoint under another configuration: its engine schedules, order and thresholds."""
+        periods = {"pair_damping": self.damping.period, "damped_pairs": self.damping.pairs_period,
+                   "buoyancy": self.buoyancy.period, "drag_zones": self.drag.period, "breakage": self.breakage.period}
+        for e in self.O.engines:
+            if e.label in periods:
+                e.iterPeriod = int(periods[e.label])
+        self.assemble()
+        if self.breakage.fracture_on:
+            self.breakage.apply_adhesion()
+        self.output.replan_soon()
+        self.phase.engine.iterPeriod = 1
 
     def engine_table(self) -> list[EngineInfo]:
         """The engines actually in ``O.engines`` (label, class, period), described by their terms."""

@@ -79,16 +79,23 @@ class Breakage(Term):
             return
         sim = self.sim
         eps_c = self.cfg.fracture.strain_threshold
+        n = self.apply_adhesion()
+        self.fracture_on = True
+        self.below_at_last_check = None
+        revive(self.engine, self.period, sim.iter)
+        sim.log(f"t = {sim.time:.4g} s: fracture enabled on {n} bonds (eps_c = {eps_c:g})")
+
+    def apply_adhesion(self) -> int:
+        """normalAdhesion = kn eps_c L on every intact bond: YADE then breaks pure tension at eps_c, every step."""
+        sim = self.sim
+        eps_c = self.cfg.fracture.strain_threshold
         CohFrictPhys = sim.w.CohFrictPhys
         n = 0
         for inter in sim.O.interactions:
             if isinstance(inter.phys, CohFrictPhys):
                 inter.phys.normalAdhesion = inter.phys.kn * eps_c * sim.pk.diameter
                 n += 1
-        self.fracture_on = True
-        self.below_at_last_check = None
-        revive(self.engine, self.period, sim.iter)
-        sim.log(f"t = {sim.time:.4g} s: fracture enabled on {n} bonds (eps_c = {eps_c:g})")
+        return n
 
     # ---- work
     def run(self) -> int:

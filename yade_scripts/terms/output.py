@@ -142,18 +142,26 @@ class Output(Term):
                       bond_broken=broken)
         self.write(arrays, t, "last_good")
 
+    def sample_now(self) -> None:
+        """A series sample of the state now, unless this step has one."""
+        if self.last_series_step != self.sim.iter:
+            self.sample()
+
     def kinetic_energy_drop(self) -> float | None:
-        """Peak kinetic energy of the series over the kinetic energy now (1); None without a series.
+        """Peak kinetic energy of the series over its last sample (1); None with fewer than two samples.
 
         The one definition of the settling ratio (seed section 2.1: "after 10 s
-        the kinetic energy is reduced by more than an order of magnitude"),
-        used by the settling check, the manifest and the summary.
+        the kinetic energy is reduced by more than an order of magnitude"):
+        the phase switch samples the state it switches in and takes this ratio;
+        the summary recomputes it from the stored series with
+        :func:`postprocess.metrics.kinetic_energy_drop` (the same numbers).
         """
+        from postprocess.metrics import kinetic_energy_drop
+
         ke = self.series["kinetic_energy"]
         if len(ke) < 2:
             return None
-        now = self.sim.kinetic_energy()
-        return float(max(ke)) / now if now > 0 else float("inf")
+        return kinetic_energy_drop(np.asarray(self.series["time"]), np.asarray(ke), self.series["time"][-1])
 
     def series_arrays(self) -> dict:
         out = {k: np.asarray(v) for k, v in self.series.items()}

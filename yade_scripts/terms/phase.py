@@ -35,6 +35,7 @@ class Phase(Term):
         self.fast = False
         self.settle_dt = None
         self.fracture_start_step = None
+        self.fracture_start_time = None
         self.kinetic_energy_drop = None
         self.pause_at_switch = False   # the runner asks YADE to stop right after the switch (it re-plans)
 
@@ -99,7 +100,9 @@ class Phase(Term):
 
     def switch(self) -> None:
         sim, cfg = self.sim, self.cfg
+        sim.output.sample_now()   # the series holds the state of the switch: the ratio can be recomputed from it
         self.kinetic_energy_drop = sim.output.kinetic_energy_drop()
+        self.fracture_start_time = sim.time
         ratio = cfg.run.settle_ratio
         if ratio > 0 and self.kinetic_energy_drop is not None and self.kinetic_energy_drop < ratio:
             from ..simulation import UnstableError
@@ -121,6 +124,7 @@ class Phase(Term):
     def state_dict(self) -> dict:
         return dict(settling=self.settling, settle_dt=float("nan") if self.settle_dt is None else self.settle_dt,
                     fracture_start_step=-1 if self.fracture_start_step is None else self.fracture_start_step,
+                    fracture_start_time=float("nan") if self.fracture_start_time is None else self.fracture_start_time,
                     kinetic_energy_drop=float("nan") if self.kinetic_energy_drop is None else self.kinetic_energy_drop)
 
     def load_state_dict(self, state: dict) -> None:
@@ -131,5 +135,7 @@ class Phase(Term):
         self.settle_dt = None if math.isnan(sd) else sd
         fs = int(state["fracture_start_step"])
         self.fracture_start_step = None if fs < 0 else fs
+        ft = float(state.get("fracture_start_time", float("nan")))
+        self.fracture_start_time = None if math.isnan(ft) else ft
         kd = float(state["kinetic_energy_drop"])
         self.kinetic_energy_drop = None if math.isnan(kd) else kd

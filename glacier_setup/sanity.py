@@ -1,0 +1,198 @@
+"""Checks before a run: settings far from physical, and scenes that cannot be what was meant (pure numpy).
+
+:func:`plausibility` looks at the configuration alone: values far from the
+seed's (van Dongen et al. 2020, Table S1) and HiDEM v2.1.1's defaults are
+warnings that name those values (a strain threshold of 0.03 is a percentage,
+not a fraction). :func:`scene_findings` looks at the built packing: particles
+that start inside or below the bed, a scene with no ice where its kind says
+there should be some (a terminus entirely afloat or entirely above sea level),
+particles outside the domain. A finding that makes the run meaningless is an
+error (``hidem check`` and ``hidem run`` exit 2); one that may be intended is
+a warning (printed, logged, recorded in the manifest).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config
+
+
+@dataclass(frozen=True)
+class Finding:
+    level: str      # "error" | "warning"
+    message: str
+
+    def __str__(self) -> str:
+        return self.message
+
+
+def _w(msg: str) -> Finding:
+    return Finding("warning", msg)
+
+
+def _e(msg: str) -> Finding:
+    return Finding("error", msg)
+
+
+def plausibility(cfg: Config) -> list[Finding]:
+    """Warnings for parameters far from the seed's and HiDEM's ranges (each names the seed's value)."""
+    out = []
+    eps = cfg.fracture.strain_threshold
+    if eps >= 0.005:
+        out.append(_w(f"fracture.strain_threshold = {eps:g} is {eps / 3e-4:.0f} x the seed's 3e-4 (HiDEM's Max Load "
+                      f"default 2e-4 per Scale): {'a percentage instead of a fraction?' if eps >= 0.01 else 'ice would hardly break'}"))
+    elif eps < 3e-5:
+        out.append(_w(f"fracture.strain_threshold = {eps:g} is far below the seed's 3e-4: the ice would shatter"))
+    rho, rho_w = cfg.ice.density, cfg.water.density
+    if not 800.0 <= rho <= 960.0:
+        out.append(_w(f"ice.density = {rho:g} kg m^-3 is outside 800-960 (seed: 930; pure ice 917)"))
+    if cfg.water.enabled and not 990.0 <= rho_w <= 1060.0:
+        out.append(_w(f"water.density = {rho_w:g} kg m^-3 is outside 990-1060 (seed: 1030, sea water)"))
+    if cfg.water.enabled and rho >= rho_w:
+        out.append(_w(f"ice.density = {rho:g} >= water.density = {rho_w:g}: the ice cannot float"))
+    E = cfg.ice.young
+    if not 1e8 <= E <= 1e10:
+        out.append(_w(f"ice.young = {E:g} Pa is outside 0.1-10 GPa (seed: 1 GPa; glacier ice 1-9 GPa): "
+                      f"{'a value in MPa or kPa?' if E < 1e8 else 'check the unit (Pa)'}"))
+    if not 9.7 <= cfg.gravity.g <= 9.9 and cfg.gravity.g != 0:
+        out.append(_w(f"gravity.g = {cfg.gravity.g:g} m s^-2 (seed: 9.81)"))
+    if cfg.damping.mode == "viscous" and cfg.damping.pair_ratio > 0.3:
+        out.append(_w(f"damping.pair_ratio = {cfg.damping.pair_ratio:g}: strongly damped pairs (the seed asks for "
+                      "slightly underdamped ones; HiDEM's default is about 0.03-0.05)"))
+    if cfg.fracture.rule == "hidem_v2" and cfg.fracture.rotation_measure != "max_component":
+        out.append(_w("fracture.rule = \"hidem_v2\" with rotation_measure = \"angle\": HiDEM v2.1.1 takes the largest "
+                      "component of theta_i - theta_j (\"max_component\")"))
+    return out
+
+
+def scene_findings(cfg: Config, packing, dt: float | None = None, dt_critical: float | None = None) -> list[Finding]:
+    """Errors and warnings about the built scene (see the module docstring)."""
+    out = []
+    pos, d = packing.positions, packing.diameter
+    R = 0.5 * d
+    g = packing.geometry
+    N = len(pos)
+    # particles outside the domain window
+    x0, x1 = g.x_range
+    y0, y1 = g.y_range
+    outside = (pos[:, 0] < x0 - 1e-6) | (pos[:, 0] > x1 + 1e-6) | (pos[:, 1] < y0 - 1e-6) | (pos[:, 1] > y1 + 1e-6)
+    if outside.any():
+        out.append(_e(f"{int(outside.sum())} particles lie outside the domain x {x0:g}..{x1:g}, y {y0:g}..{y1:g} m"))
+    # particles starting inside or below the bed
+    if cfg.bed.kind != "none":
+        bed = np.full(N, cfg.bed.z) if cfg.bed.kind == "flat" else g.sample("bed", pos[:, 0], pos[:, 1])
+        bed = bed + cfg.bed.contact_offset        # the contact surface
+        depth = bed - (pos[:, 2] - R)             # > 0: the sphere reaches into the bed
+        inside = depth > 0.05 * d
+        if inside.any():
+            k = int(np.argmax(depth))
+            where = (f"bed.kind = \"flat\" at z = {cfg.bed.z:g} m" if cfg.bed.kind == "flat"
+                     else "the geometry's bed")
+            base_min = float(np.min(np.where(g.mask, g.base, np.inf)))
+            hint = ('use bed.kind = "grid" (the geometry\'s own bed) or a bed.z below the ice'
+                    if cfg.bed.kind == "flat" else "check the bed and base fields")
+            out.append(_e(f"{int(inside.sum())} of {N} particles ({100 * inside.mean():.1f} %) start inside or below "
+                          f"the bed ({where}; the ice base reaches {base_min:g} m, the deepest particle is "
+                          f"{depth[k]:.3g} m into the bed at x = {pos[k, 0]:g}, y = {pos[k, 1]:g} m): the bed would "
+                          f"throw them out; {hint}"))
+        elif cfg.bed.kind == "grid" and N:
+            # the lowest particle in every 2d x 2d patch: how far above the bed's contact surface does it start?
+            key = np.floor(pos[:, :2] / (2.0 * d)).astype(np.int64)
+            _, col = np.unique(key, axis=0, return_inverse=True)
+            col = col.ravel()
+            lowest = np.full(col.max() + 1, np.inf)
+            np.minimum.at(lowest, col, pos[:, 2] - R - bed)
+            hanging = lowest > 0.1 * d
+            if hanging.mean() > 0.5:
+                out.append(_w(f"the ice starts above the bed in {int(hanging.sum())} of {len(lowest)} patches of 2d x 2d "
+                              f"(median gap "
+                              f"{np.median(lowest):.3g} m, largest {lowest.max():.3g} m): the ice drops onto it at "
+                              "the start (is the ice base above the bed in the grid file?)"))
+        if cfg.bed.kind == "flat" and g.kind in ("terminus", "grid") and not inside.any():
+            gap = float(np.min(pos[:, 2] - R - cfg.bed.z))
+            if gap > d:
+                out.append(_w(f"bed.kind = \"flat\" at z = {cfg.bed.z:g} m lies {gap:.3g} m below the lowest ice: the "
+                              "scene's own bed is ignored (bed.kind = \"grid\" uses it)"))
+    elif g.kind == "terminus" or (g.kind == "grid" and not cfg.water.enabled):
+        out.append(_w("bed.kind = \"none\": nothing holds the ice but water; a grounded scene will sink or fall"))
+    # water: a tidewater scene entirely afloat or entirely dry
+    if cfg.water.enabled and g.kind in ("terminus", "grid") and N:
+        sea = cfg.water.sea_level
+        below = pos[:, 2] < sea
+        if not below.any():
+            out.append(_w(f"no particle is below sea level ({sea:g} m): a dry glacier although water.enabled = true "
+                          "(is the sea level or the bed in another datum?)"))
+        elif below.all():
+            out.append(_w(f"every particle is below sea level ({sea:g} m): the ice is submerged"))
+        thick = np.where(g.mask, g.surface - g.base, 0.0)
+        ice = thick > 0
+        if ice.any() and cfg.bed.kind != "none":
+            floats = cfg.ice.density * thick[ice] < cfg.water.density * np.maximum(sea - g.base[ice], 0.0)
+            if floats.all():
+                out.append(_w("the ice is afloat at every node (rho_i H < rho_w D): it will lift off its bed"))
+    if dt is not None and dt_critical and dt < 0.005 * dt_critical:
+        out.append(_w(f"run.dt = {dt:g} s is {dt / dt_critical:.3g} x the critical step {dt_critical:.4g} s: "
+                      "correct but very slow (\"auto\" chooses the step from the particles)"))
+    layers = packing.layers_through_thickness()
+    if 0 < layers < 8:
+        out.append(_w(f"only {layers} particle layers through the thickest ice (HiDEM asks for at least 10, better "
+                      "20-30): bending and fracture are coarse"))
+    return out
+
+
+def raise_errors(findings: list[Finding]) -> list[Finding]:
+    """Raise ConfigError with every error; return the warnings."""
+    from .config import ConfigError
+
+    errors = [f.message for f in findings if f.level == "error"]
+    if errors:
+        raise ConfigError(errors)
+    return [f for f in findings if f.level == "warning"]
+
+
+def health_summary(cfg: Config, geometry, position: np.ndarray, broken_time: np.ndarray,
+                   fracture_time: float | None = None) -> tuple[dict, list[str]]:
+    """How a finished run looks, and warnings where that suggests a set-up error.
+
+    * ``broken_first_second_percent``: bonds broken within 1 s after the fracture
+      time, in % of all bonds (a scene out of equilibrium breaks in a burst as soon
+      as it may);
+    * ``below_bed``: particles whose sphere reaches more than half a diameter
+      into the bed at the end;
+    * ``isolated``: particles whose nearest neighbour is more than 3 diameters away
+      at the end (flung off the ice).
+    """
+    from scipy.spatial import cKDTree
+
+    d = cfg.sphere_diameter
+    M = max(len(broken_time), 1)
+    t_f = cfg.fracture.after_time if fracture_time is None else fracture_time
+    early = int(np.sum((broken_time >= t_f - 1e-9) & (broken_time <= t_f + 1.0)))
+    out = dict(broken_first_second=early, broken_first_second_percent=100.0 * early / M)
+    warnings = []
+    if 100.0 * early / M > 5.0:
+        warnings.append(f"{100.0 * early / M:.1f} % of the bonds broke within 1 s of fracture.after_time = {t_f:g} s: "
+                        "a burst like this usually means the scene was not in equilibrium when fracture was "
+                        "switched on (settling, bed, loads)")
+    below = 0
+    if cfg.bed.kind != "none":
+        bed = np.full(len(position), cfg.bed.z) if cfg.bed.kind == "flat" else \
+            geometry.sample("bed", position[:, 0], position[:, 1])
+        bed = bed + cfg.bed.contact_offset
+        below = int(np.sum(position[:, 2] - 0.5 * d < bed - 0.5 * d))
+        if below:
+            warnings.append(f"{below} particles ended more than half a diameter inside the bed")
+    out["below_bed"] = below
+    if len(position) > 1:
+        dist, _ = cKDTree(position).query(position, k=2)
+        isolated = int(np.sum(dist[:, 1] > 3.0 * d))
+    else:
+        isolated = 0
+    out["isolated"] = isolated
+    if isolated > 0.01 * len(position):
+        warnings.append(f"{isolated} particles ({100.0 * isolated / len(position):.1f} %) ended more than 3 diameters "
+                        "from any other: flung off the ice (a violent start, or calving debris)")
+    out["warnings"] = warnings
+    return out, warnings
