@@ -42,7 +42,8 @@ bench: setup
 	$(PY) benchmarks/bench_step.py
 
 perf: bench
-	$(PY) benchmarks/speed_accuracy.py --runs $(RUNS)/perf --out docs/performance.md
+	$(PY) benchmarks/speed_accuracy.py --runs $(RUNS)/perf
+	$(PY) benchmarks/perf_report.py --runs $(RUNS)/perf --out docs/performance.md
 
 study: setup
 	$(PY) -m yade_scripts.study --runs $(RUNS)/study --doc docs/study.md

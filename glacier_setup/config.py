@@ -130,6 +130,7 @@ class ParticlesCfg:
     diameter: float = num("m", gt=0)
     size_convention: str = choice("diameter", "hidem_scale")
     lattice: str = choice("hcp", "fcc")
+    anchor: str = choice("base", "hidem_v2")
     min_layers: int = num("layers", ge=1)
 
 
@@ -145,6 +146,7 @@ class BondsCfg:
     beam_width: float = num("1", gt=0, le=2)
     porosity: float = num("1", ge=0, lt=1)
     weak_young: float = num("Pa", ge=0)
+    weak_file: str = text()
 
 
 @dataclass(frozen=True)
@@ -176,6 +178,7 @@ class WaterCfg:
     enabled: bool = flag()
     sea_level: float = num("m")
     density: float = num("kg m^-3", gt=0)
+    buoyancy: str = choice("layer", "step")
 
 
 @dataclass(frozen=True)
@@ -196,6 +199,10 @@ class BedCfg:
     kind: str = choice("flat", "grid", "none")
     z: float = num("m")
     friction: float = num("Pa s m^-1", ge=0)
+    contact_offset: float = num("m")
+    contact: str = choice("hertz", "spring")
+    spring_stiffness: float = num("N m^-1", gt=0)
+    spring_damping: float = num("1", ge=0)
 
 
 @dataclass(frozen=True)
@@ -221,6 +228,7 @@ class RunCfg:
     threads: int = num("threads", ge=1, le=256)
     seed: int = num("1", ge=0)
     checkpoint_interval: float = num("s", ge=0)
+    keep_final_checkpoint: bool = flag()
     max_speed: float = num("m s^-1", gt=0)
     settle_ratio: float = num("1", ge=0)
 
@@ -394,7 +402,7 @@ def merge_file(raw: dict, data: dict, origins: dict, origin: str, base_dir: Path
                 errors.append(f"{origin}: {sec}.{name} is a nested table; only [section] key = value is allowed")
                 continue
             try:
-                if base_dir is not None and sec == "grid" and name.endswith("file") and isinstance(value, str) and value:
+                if base_dir is not None and sec in ("grid", "bonds") and name.endswith("file") and isinstance(value, str) and value:
                     p = Path(value)
                     value = str(p if p.is_absolute() else (base_dir / p).resolve())
                 _set_dotted(raw, f"{sec}.{name}", value, origins, origin)
@@ -405,8 +413,9 @@ def merge_file(raw: dict, data: dict, origins: dict, origin: str, base_dir: Path
 
 
 def load_raw(path: str | Path | None = None, overrides: list[str] | tuple = (),
-             extra: dict[str, Any] | None = None) -> tuple[dict, dict]:
-    """Merge defaults, the scene file and overrides into a raw nested dict.
+             extra: dict[str, Any] | None = None, extra_origin: str = "sweep") -> tuple[dict, dict]:
+    """Merge defaults, the scene file, ``extra`` (dotted keys, named ``extra_origin`` in messages) and the
+    overrides into a raw nested dict.
 
     Returns ``(raw, origins)`` where ``origins`` maps dotted keys to where the
     value came from (for error messages).
@@ -418,7 +427,7 @@ def load_raw(path: str | Path | None = None, overrides: list[str] | tuple = (),
         p = Path(path)
         merge_file(raw, _read_toml(p), origins, str(p), p.resolve().parent)
     for k, v in (extra or {}).items():
-        _set_dotted(raw, k, v, origins, "sweep")
+        _set_dotted(raw, k, v, origins, extra_origin)
     for item in overrides:
         k, v = parse_override(item)
         if k.startswith("grid.") and k.endswith("file") and isinstance(v, str) and v:
@@ -428,9 +437,9 @@ def load_raw(path: str | Path | None = None, overrides: list[str] | tuple = (),
 
 
 def load_config(path: str | Path | None = None, overrides: list[str] | tuple = (),
-                extra: dict[str, Any] | None = None) -> Config:
+                extra: dict[str, Any] | None = None, extra_origin: str = "sweep") -> Config:
     """Load, merge and validate a configuration (see module docstring)."""
-    raw, origins = load_raw(path, overrides, extra)
+    raw, origins = load_raw(path, overrides, extra, extra_origin)
     return validate(raw, origins)
 
 
@@ -548,7 +557,7 @@ def consistency_errors(cfg: Config, origins: dict | None = None) -> list[str]:
     def where(*keys):
         return ", ".join(f"{k} from {o.get(k, 'given')}" for k in keys)
 
-    if cfg.fracture.after_time > cfg.run.duration:
+    if cfg.fracture.enabled and cfg.fracture.after_time > cfg.run.duration:
         e.append(f"fracture.after_time = {cfg.fracture.after_time} s is beyond run.duration = {cfg.run.duration} s "
                  f"({where('fracture.after_time', 'run.duration')}): no fracture phase would run; "
                  "make after_time <= duration")
@@ -594,10 +603,20 @@ def consistency_errors(cfg: Config, origins: dict | None = None) -> list[str]:
             e.append(f"terminus.groove_width = {t.groove_width} m exceeds terminus.groove_spacing = {t.groove_spacing} m")
     if cfg.boundary.fix_upstream >= _domain_length(cfg):
         e.append(f"boundary.fix_upstream = {cfg.boundary.fix_upstream} m fixes the whole domain (length {_domain_length(cfg)} m)")
+    if cfg.particles.anchor == "hidem_v2" and (cfg.scene.kind != "grid" or cfg.particles.lattice != "fcc"):
+        e.append(f"particles.anchor = \"hidem_v2\" places HiDEM v2.1.1's FCC lattice on its raster: it needs "
+                 f"scene.kind = \"grid\" and particles.lattice = \"fcc\", not {cfg.scene.kind!r} and "
+                 f"{cfg.particles.lattice!r}")
+    if abs(cfg.bed.contact_offset) >= 0.5 * cfg.sphere_diameter:
+        e.append(f"bed.contact_offset = {cfg.bed.contact_offset} m: allowed |offset| < the particle radius "
+                 f"({0.5 * cfg.sphere_diameter:g} m)")
     if cfg.drag.rotational and cfg.damping.mode != "viscous":
         e.append(f"drag.rotational = true needs damping.mode = \"viscous\" (the pair-damping engine applies it), "
                  f"not {cfg.damping.mode!r}")
-    if cfg.bonds.porosity > 0 and cfg.bonds.weak_young >= cfg.ice.young:
+    if cfg.bonds.weak_file and cfg.bonds.porosity > 0:
+        e.append(f"bonds.weak_file = {cfg.bonds.weak_file!r} lists the weak bonds and bonds.porosity = "
+                 f"{cfg.bonds.porosity} would draw them at random: set one of them (porosity = 0 with a file)")
+    if (cfg.bonds.porosity > 0 or cfg.bonds.weak_file) and cfg.bonds.weak_young >= cfg.ice.young:
         e.append(f"bonds.weak_young = {cfg.bonds.weak_young:g} Pa is not weaker than ice.young = {cfg.ice.young:g} Pa")
     if cfg.damping.mode == "viscous" and cfg.damping.pair_ratio > 1.0:
         e.append(f"damping.pair_ratio = {cfg.damping.pair_ratio} is overdamped (> 1); the seed asks for slightly underdamped pairs")

@@ -40,17 +40,22 @@ def window_velocity(pos_a: np.ndarray, pos_b: np.ndarray, t_a: float, t_b: float
     return (pos_b - pos_a) / (t_b - t_a)
 
 
-def kinetic_energy_drop(time: np.ndarray, ke: np.ndarray, t_fracture: float) -> float:
-    """Peak kinetic energy before ``t_fracture`` divided by its value at ``t_fracture`` (1).
+def kinetic_energy_drop(time: np.ndarray, ke: np.ndarray, t_switch: float) -> float:
+    """Peak kinetic energy up to the sample at ``t_switch`` over the kinetic energy of that sample (1).
 
-    The seed asks for a drop of more than an order of magnitude (Fig. S1).
+    The run takes a sample in the step where fracture is switched on and
+    records its time (manifest ``fracture_start_time``); this is the one
+    definition of the settling ratio (seed section 2.1 and Fig. S1: "reduced
+    by more than an order of magnitude"), shared by the run's settling check,
+    the manifest and summary.json. NaN without a sample at or after t_switch.
     """
-    before = time <= t_fracture + 1e-12
-    if not before.any():
+    time, ke = np.asarray(time, dtype=float), np.asarray(ke, dtype=float)
+    at = np.flatnonzero(time >= t_switch - 1e-9 * max(abs(t_switch), 1.0))
+    if len(at) == 0:
         return float("nan")
-    peak = float(np.max(ke[before]))
-    at = float(np.interp(t_fracture, time, ke))
-    return peak / at if at > 0 else float("inf")
+    k = int(at[0])
+    peak = float(np.max(ke[: k + 1]))
+    return peak / float(ke[k]) if ke[k] > 0 else float("inf")
 
 
 def furthest_upstream_crevasse(position: np.ndarray, pairs: np.ndarray, bonds: np.ndarray,

@@ -13,25 +13,45 @@ from conftest import hidem, run_experiment
 
 pytestmark = pytest.mark.yade
 
-LABELS = ["pair_damping", "buoyancy", "drag_zones", "damped_pairs", "breakage", "health", "output", "phase",
-          "force_reset", "collider", "contacts", "newton"]
+#: O.engines order with the default damping.scheme = "force" (the pair damping after the forces)
+LABELS = ["buoyancy", "drag_zones", "damped_pairs", "breakage", "health", "output", "phase",
+          "force_reset", "collider", "contacts", "pair_damping", "bed_spring", "newton"]
+
+
+def _engine_rows(stdout: str) -> list[list[str]]:
+    lines = stdout.splitlines()
+    head = next(i for i, ln in enumerate(lines) if ln.startswith("label"))
+    return [ln.split() for ln in lines[head + 1:] if ln.strip()]
 
 
 def test_check_prints_the_engine_list():
-    """`hidem check --engines` lists every labelled engine, its YADE class and period, in O.engines order."""
+    """`hidem check --engines` lists every labelled engine, its YADE class and period, in O.engines order.
+
+    Periods at the default 0.5 x critical step: the pair damping's "auto" interval is the largest k with
+    k x 0.5 <= 1.25, k = 2; the breakage check's "auto" is floor(dt_critical / dt) = 2.
+    """
     p = hidem("check", "configs/demo.toml", "--engines", check=True)
-    lines = p.stdout.splitlines()
-    labels = [ln.split()[0] for ln in lines[2:]]
-    assert labels == LABELS[:-1] + ["drag_###", "newton"]
-    rows = {ln.split()[0]: ln.split() for ln in lines[2:]}
-    assert rows["pair_damping"][1:3] == ["PyRunner", "5"] and rows["breakage"][1:3] == ["PyRunner", "10"]
-    assert rows["contacts"][1] == "InteractionLoop" and rows["newton"][1] == "NewtonIntegrator"
+    rows = _engine_rows(p.stdout)
+    assert [r[0] for r in rows] == LABELS[:-2] + ["bed_spring", "drag_###", "newton"]
+    by = {r[0]: r for r in rows}
+    assert by["pair_damping"][1:3] == ["PyRunner", "2"] and by["breakage"][1:3] == ["PyRunner", "2"]
+    assert by["contacts"][1] == "InteractionLoop" and by["newton"][1] == "NewtonIntegrator"
+
+
+def test_velocity_update_scheme_puts_the_pair_damping_first():
+    """damping.scheme = "velocity_update": the pair damping changes the velocities before anything else."""
+    p = hidem("check", "configs/demo.toml", "--engines", "--set", "damping.scheme=velocity_update",
+              "--set", "damping.interval=5", check=True)
+    rows = _engine_rows(p.stdout)
+    assert rows[0][0] == "pair_damping" and rows[0][2] == "5"
+    labels = [r[0] for r in rows]
+    assert labels.index("pair_damping") < labels.index("contacts")
 
 
 def test_force_scheme_puts_the_pair_damping_before_the_integrator():
     """damping.scheme = "force": the pair damping runs after the forces, right before the drag and NewtonIntegrator."""
     p = hidem("check", "configs/demo.toml", "--engines", "--set", "damping.scheme=force", check=True)
-    labels = [ln.split()[0] for ln in p.stdout.splitlines()[2:]]
+    labels = [r[0] for r in _engine_rows(p.stdout)]
     assert labels.index("contacts") < labels.index("pair_damping") < labels.index("drag_###") < labels.index("newton")
 
 
