@@ -75,6 +75,10 @@ class Geometry:
     source: str = ""
     notes: list = field(default_factory=list)   # things a user should know (printed by check, logged by run)
     strict: bool = False   # fill only cells whose four nodes have ice (HiDEM's Strict Domain Interpolation)
+    anchor: tuple | None = None   # m, (x, y) of a lattice site of HiDEM v2.1.1's placement (see hidem_anchor)
+    crs: str = ""          # coordinate reference system (WKT) of the input grid's x, y (a raster's), "" unknown
+    map_turned: bool = False   # the model frame was turned from the input's (flow along +y): x = y_map, y = -x_map
+    map_grid: tuple | None = None   # ((x0, dx, nx), (y0, dy, ny)) of the input grid's nodes in the input's own frame
 
     # extents of the modelled window (particles lie within half a diameter of these)
     @property
@@ -188,11 +192,18 @@ def grid_geometry(cfg: Config) -> Geometry:
     mask = np.ones_like(f["surface"], dtype=bool) if mask is None else (np.nan_to_num(mask) != 0)
     geom = Geometry(grid.x, grid.y, f["surface"], base, bed, friction, mask, kind="grid", source=grid.source,
                     notes=list(grid.notes))
+    geom.crs = grid.crs
     if g.crop:
         geom = crop(geom, *g.crop)
+    if cfg.particles.anchor == "hidem_v2":
+        geom.anchor = hidem_anchor(geom)
+    crs = grid.crs
+    map_grid = ((float(geom.x[0]), float(geom.x[1] - geom.x[0]), len(geom.x)),
+                (float(geom.y[0]), float(geom.y[1] - geom.y[0]), len(geom.y)))
     if g.flow_along == "y":
         geom = turn_flow_to_x(geom)
     geom.strict = g.strict_domain
+    geom.crs, geom.map_turned, geom.map_grid = crs, g.flow_along == "y", map_grid
     return geom
 
 
@@ -205,8 +216,53 @@ def turn_flow_to_x(geom: Geometry) -> Geometry:
     def turn(a):
         return np.ascontiguousarray(a.T[::-1, :])
 
+    anchor = None if geom.anchor is None else (geom.anchor[1], -geom.anchor[0])
     return Geometry(geom.y.copy(), -geom.x[::-1].copy(), turn(geom.surface), turn(geom.base), turn(geom.bed),
-                    turn(geom.friction), turn(geom.mask), geom.notches, None, geom.kind, geom.source, geom.notes)
+                    turn(geom.friction), turn(geom.mask), geom.notches, None, geom.kind, geom.source, geom.notes,
+                    anchor=anchor)
+
+
+def bed_mesh(geom: Geometry, d: float, pad: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nodes (X, Y, Z), each (ny, nx) in m, of the triangulated bed that the particles touch.
+
+    The nodes are the geometry's own raster nodes, every ``k``-th one with
+    k = max(1, floor(d / spacing)) and always the last, so that a step of
+    the bed between two raster nodes stays where the raster puts it (a mesh
+    of its own spacing would smear it over a facet and push the particles
+    next to it into the bed). A ring ``pad`` (default 2 d) outside the raster
+    continues the edge values, so particles leaving the raster still meet a
+    bed.
+    """
+    pad = 2.0 * d if pad is None else pad
+
+    def nodes(axis: np.ndarray) -> np.ndarray:
+        step = max(1, int(math.floor(d / float(axis[1] - axis[0]) + 1e-9)))
+        idx = np.arange(0, len(axis), step)
+        if idx[-1] != len(axis) - 1:
+            idx = np.append(idx, len(axis) - 1)
+        return np.concatenate([[axis[0] - pad], axis[idx], [axis[-1] + pad]])
+
+    xs, ys = nodes(geom.x), nodes(geom.y)
+    X, Y = np.meshgrid(xs, ys)
+    return X, Y, geom.sample("bed", X, Y)
+
+
+def hidem_anchor(geom: Geometry) -> tuple[float, float]:
+    """m, (x, y) where HiDEM v2.1.1 starts its lattice on this raster (glas.f90, the particle loop).
+
+    HiDEM finds the raster index range of the ice nodes (surface > base),
+    steps one node outwards and puts a lattice site at that corner:
+    x_a = (i_min - 1) dx + x_0, y_a = (j_min - 1) dy + y_0. Its FCC planes lie
+    at absolute heights k b/2 (b = 2^(2/3) Scale, the cubic cell). Computed
+    in the grid file's own frame (the frame HiDEM reads).
+    """
+    ice = (geom.surface > geom.base) & geom.mask
+    if not ice.any():
+        raise GeometryError(f"{geom.source}: no grid node has ice (surface > base)")
+    jj, ii = np.nonzero(ice)
+    dx = float(geom.x[1] - geom.x[0])
+    dy = float(geom.y[1] - geom.y[0])
+    return float(geom.x[0] + (ii.min() - 1) * dx), float(geom.y[0] + (jj.min() - 1) * dy)
 
 
 def crop(geom: Geometry, x0: float, x1: float, y0: float, y1: float) -> Geometry:

@@ -59,6 +59,7 @@ class Grid:
     fields: dict = field(default_factory=dict)
     source: str = ""
     notes: list = field(default_factory=list)   # things a user should know about the file (printed and logged)
+    crs: str = ""   # the coordinate reference system of x, y (WKT) when the input carried one (rasters)
 
     @property
     def spacing(self) -> tuple[float, float]:
@@ -326,6 +327,7 @@ def read_raster(path: str | Path, name: str = "surface") -> Grid:
             t = ds.transform
             if abs(t.b) > 1e-12 or abs(t.d) > 1e-12:
                 raise GridError(f"{src}: the raster is rotated or sheared; irregular grid (warp it to north-up first)")
+            crs = ds.crs.to_wkt() if ds.crs else ""
             data = ds.read(1).astype(float)
             if ds.nodata is not None:
                 data[data == ds.nodata] = np.nan
@@ -338,7 +340,9 @@ def read_raster(path: str | Path, name: str = "surface") -> Grid:
         raise GridError(f"{src}: cannot read raster: {exc}") from None
     if nx < 2 or ny < 2:
         raise GridError(f"{src}: raster of {nx} x {ny} cells is too small (needs at least 2 x 2)")
-    return _orient(Grid(x, y, {name: data}, src))
+    g = _orient(Grid(x, y, {name: data}, src))
+    g.crs = crs
+    return g
 
 
 # --------------------------------------------------------------------------

@@ -9,7 +9,9 @@ re-run at any time; writes into ``DIR/post/``:
   the threshold (default 0.01), coloured by strain; the percentage of broken
   bonds in the whole domain in the title (seed Figs. S2/S4);
 * ``velocity_map.png``: surface velocity over the last second (m/day, seed Fig. S3);
-* ``vtk/``: particles and bonds per frame plus ``run.pvd`` (ParaView);
+* ``vtk/``: particles and bonds per frame plus ``run.pvd`` and a ParaView script (postprocess.vtk);
+* ``gis/``: GeoTIFFs of crevasse density, largest strain and surface speed on the input grid, in its CRS
+  (``--gis``; always for grid scenes; postprocess.gis);
 * ``summary.json``: the numbers the study tables use.
 """
 from __future__ import annotations
@@ -72,7 +74,8 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
         size_convention=str(a.get("size_convention", "diameter")),
         hidem_scale=float(a.get("hidem_scale", float(a["particle_diameter"]) / 2 ** (1 / 6))),
         kinetic_energy_end=float(s["kinetic_energy"][-1]),
-        kinetic_energy_drop_by_fracture=mt.kinetic_energy_drop(s["time"], s["kinetic_energy"], t_frac),
+        kinetic_energy_drop_by_fracture=mt.kinetic_energy_drop(
+            s["time"], s["kinetic_energy"], float(m.get("fracture_start_time", t_frac) or t_frac)),
         crevasse_threshold=threshold, crevasse_bonds=int(len(crev)),
         max_crevasse_strain=float(strain[crev].max()) if len(crev) else 0.0,
         max_strain_above_sea_level=float(np.max(strain[mt.crevasse_bonds(last["position"], pairs, strain, sea,
@@ -82,6 +85,11 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
         wall_time_s=float(m.get("wall_time_s", np.nan)), n_steps=int(m.get("n_steps", 0)),
         setup_time_s=float(m.get("setup_time_s", np.nan)),
     )
+    from glacier_setup.geometry import build_geometry
+    from glacier_setup.sanity import health_summary
+
+    health, _ = health_summary(cfg, build_geometry(cfg), last["position"], rd.broken_time)
+    out["health"] = health
     v = surface_velocity(rd, window)
     if v is not None:
         speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
@@ -111,134 +119,226 @@ def surface_velocity(rd: RunData, window: float = 1.0):
 # figures
 # --------------------------------------------------------------------------
 
+def _colorbar(ax, mappable, label: str):
+    """A colour bar glued to the right edge of ``ax`` (also for equal-aspect maps, where a normal one floats)."""
+    cax = ax.inset_axes([1.015, 0.0, 0.022, 1.0])
+    cb = ax.figure.colorbar(mappable, cax=cax)
+    cb.set_label(label)
+    return cb
+
+
 def plot_energy(runs: list[RunData], path: Path, labels=None) -> None:
+    """Kinetic energy (log) against time for each run; with one run, its broken bonds on a second axis."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    from matplotlib.ticker import MaxNLocator
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     ax2 = ax.twinx() if len(runs) == 1 else None
+    top = 0
     for k, rd in enumerate(runs):
         s = rd.series()
         lab = labels[k] if labels else _label(rd.dir)
         ke = np.maximum(s["kinetic_energy"], 1e-30)
-        line, = ax.semilogy(s["time"], ke, lw=1.6, label=f"{lab}")
+        ax.semilogy(s["time"], ke, lw=1.6, label="kinetic energy" if ax2 is not None else lab)
         if ax2 is not None:
-            ax2.plot(s["time"], s["broken_bonds"], color="0.35", lw=1.0, ls="--", label="broken bonds")
+            ax2.step(s["time"], s["broken_bonds"], where="post", color="0.3", lw=1.0, ls="--", label="broken bonds")
+            top = max(top, int(np.max(s["broken_bonds"], initial=0)))
     t_frac = runs[0].config.fracture.after_time
     if np.isfinite(t_frac):
-        ax.axvline(t_frac, color="crimson", lw=1.0, ls=":")
-        ax.text(t_frac, 0.98, " fracture on", color="crimson", transform=ax.get_xaxis_transform(), va="top")
+        ax.axvline(t_frac, color="crimson", lw=1.0, ls=":", label="fracture switched on")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("kinetic energy  $\\sum \\frac{1}{2} m v^2$  (J)")
     ax.grid(True, which="both", alpha=0.3)
+    handles, names = ax.get_legend_handles_labels()
     if ax2 is not None:
         ax2.set_ylabel("broken bonds (cumulative)")
-        ax.set_title(f"Kinetic energy: {_label(runs[0].dir)}")
-        h1, l1 = ax.get_legend_handles_labels()
+        ax2.yaxis.set_major_locator(MaxNLocator(integer=True))
+        ax2.set_ylim(0, max(top, 1) * 1.05)
         h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, ["kinetic energy"] + l2, loc="lower left")
+        handles, names = handles + h2, names + l2
+        title = f"Kinetic energy and broken bonds: {_label(runs[0].dir)}"
     else:
-        ax.set_title("Kinetic energy")
-        ax.legend(loc="lower left", fontsize=8)
+        title = "Kinetic energy"
+    # the legend above the axes: it never hides a curve
+    ax.legend(handles, names, loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=min(len(names), 4), fontsize=8,
+              frameon=False, borderaxespad=0.0)
+    fig.suptitle(title)
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
 
-def _plan_axes(ax, rd: RunData, pos: np.ndarray):
-    a = rd.attrs
-    front = float(a.get("front_x", np.nan))
-    if np.isfinite(front):
-        ax.axvline(front, color="k", lw=1.0, ls="--")
-        ax.text(front, 1.0, " front", transform=ax.get_xaxis_transform(), va="bottom", fontsize=8)
+def front_line(position0: np.ndarray, d: float) -> tuple[np.ndarray, np.ndarray]:
+    """The ice front at t = 0 in plan view (m): for each strip of width d across flow, the furthest x + d/2,
+    drawn as a step line over the strip's full width (so the line spans the ice from side to side).
+
+    Works for every scene (synthetic or gridded, straight or curved fronts). Returns (x, y) of the line.
+    """
+    y = position0[:, 1]
+    y0 = y.min() - 0.5 * d
+    k = np.floor((y - y0) / d).astype(int)
+    xs = np.full(k.max() + 1, -np.inf)
+    np.maximum.at(xs, k, position0[:, 0])
+    lx, ly = [], []
+    for i in np.flatnonzero(np.isfinite(xs)):
+        lo, hi = max(y0 + i * d, y.min() - 0.5 * d), min(y0 + (i + 1) * d, y.max() + 0.5 * d)
+        lx += [xs[i] + 0.5 * d, xs[i] + 0.5 * d]
+        ly += [lo, hi]
+    return np.array(lx), np.array(ly)
+
+
+def profile_lines(position0: np.ndarray, d: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Side view at t = 0: for each bin of width d along flow, the ice surface (max z + d/2) and the ice base
+    (min z - d/2, the bed where the ice is grounded) (m). Returns (x, surface, base)."""
+    x = position0[:, 0]
+    k = np.floor((x - x.min()) / d).astype(int)
+    top = np.full(k.max() + 1, -np.inf)
+    bot = np.full(k.max() + 1, np.inf)
+    np.maximum.at(top, k, position0[:, 2])
+    np.minimum.at(bot, k, position0[:, 2])
+    ok = np.isfinite(top)
+    xc = x.min() + (np.arange(len(top)) + 0.5) * d
+    return xc[ok], top[ok] + 0.5 * d, bot[ok] - 0.5 * d
+
+
+def _plan_axes(ax, rd: RunData, pos: np.ndarray, limits=None):
+    d = float(rd.attrs["particle_diameter"])
+    fx, fy = front_line(rd.position0, d)
+    ax.plot(fx, fy, color="k", lw=1.0, ls="--", label="front at t = 0", zorder=4)
     ax.set_xlabel("x, along flow (m)")
     ax.set_ylabel("y, across flow (m)")
     ax.set_aspect("equal")
-    pad = float(a["particle_diameter"])
-    ax.set_xlim(pos[:, 0].min() - pad, pos[:, 0].max() + pad)
-    ax.set_ylim(pos[:, 1].min() - pad, pos[:, 1].max() + pad)
+    if limits is None:
+        limits = _extent([pos], d)
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
 
 
-def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, title=None) -> None:
+def _extent(positions: list[np.ndarray], pad: float):
+    allp = np.concatenate(positions)
+    return ((allp[:, 0].min() - pad, allp[:, 0].max() + pad), (allp[:, 1].min() - pad, allp[:, 1].max() + pad))
+
+
+def crevasse_scale(rd: RunData, threshold: float) -> float:
+    """Upper end (98th percentile) of the crevasse strains of a run's last frame, at least 1.5 x threshold."""
+    last = rd.frame(-1)
+    cfg = rd.config
+    crev = mt.crevasse_bonds(last["position"], rd.pairs, last["bond_strain"], cfg.water.sea_level, threshold,
+                             cfg.water.enabled)
+    return max(float(np.percentile(last["bond_strain"][crev], 98)) if len(crev) else 0.0, threshold * 1.5)
+
+
+def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, title=None, vmax=None,
+                   limits=None) -> None:
     """Plan view of crevasse bonds (above sea level, strain > threshold) coloured by strain, broken
-    bonds marked; with its own figure also a side view (x-z) of where bonds broke."""
+    bonds marked; with its own figure also a side view (x-z) of where bonds broke, with the ice surface,
+    the ice base and sea level at t = 0. ``vmax``: strain at the top of the colour scale (shared across
+    the panels of a comparison); ``limits``: ((x0, x1), (y0, y1)) of the map (m)."""
     plt = _plt()
     from matplotlib.collections import LineCollection
 
-    a = rd.attrs
     last = rd.frame(-1)
     pos, strain, broken = last["position"], last["bond_strain"], last["bond_broken"]
     pairs = rd.pairs
+    d = float(rd.attrs["particle_diameter"])
     sea = rd.config.water.sea_level
     water = rd.config.water.enabled
     crev = mt.crevasse_bonds(pos, pairs, strain, sea, threshold, water)
     own = ax is None
     if own:
-        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 7.5), constrained_layout=True,
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 8), constrained_layout=True,
                                       gridspec_kw=dict(height_ratios=[1, 1.2]))
     above = pos[:, 2] > sea if water else np.ones(len(pos), bool)
-    ax.scatter(pos[above, 0], pos[above, 1], s=2, c="0.85", lw=0, zorder=1)
+    ax.scatter(pos[above, 0], pos[above, 1], s=5, c="0.72", lw=0, zorder=1)
     pct = 100.0 * broken.mean() if len(broken) else 0.0
     mid = 0.5 * (pos[pairs[:, 0]] + pos[pairs[:, 1]])
     bb = np.flatnonzero(broken)
     bb_above = bb[mid[bb, 2] > sea] if water else bb
-    if len(crev):
-        seg = np.stack([pos[pairs[crev, 0], :2], pos[pairs[crev, 1], :2]], axis=1)
-        vmax = max(float(np.percentile(strain[crev], 98)), threshold * 1.5)
-        lc = LineCollection(seg, array=strain[crev], cmap="plasma", linewidths=2.0, zorder=2)
-        lc.set_clim(threshold, vmax)
-        ax.add_collection(lc)
-        cb = ax.figure.colorbar(lc, ax=ax, shrink=0.8)
-        cb.set_label("bond strain (1)")
-    else:
+    vmax = vmax if vmax is not None else crevasse_scale(rd, threshold)
+    seg = np.stack([pos[pairs[crev, 0], :2], pos[pairs[crev, 1], :2]], axis=1) if len(crev) else np.zeros((0, 2, 2))
+    lc = LineCollection(seg, array=strain[crev], cmap="plasma", linewidths=2.0, zorder=2)
+    lc.set_clim(threshold, vmax)
+    ax.add_collection(lc)
+    _colorbar(ax, lc, "bond strain (1)")
+    if not len(crev):
         ax.text(0.5, 0.92, f"no bond above sea level with strain > {threshold:g}", transform=ax.transAxes,
                 ha="center", va="top", color="0.3", fontsize=9)
     if len(bb_above):
         ax.plot(mid[bb_above, 0], mid[bb_above, 1], "x", color="k", ms=4, mew=0.8, zorder=3,
                 label=f"broken bonds above sea level ({len(bb_above)})")
-        ax.legend(loc="lower left", fontsize=8)
-    _plan_axes(ax, rd, pos)
+    _plan_axes(ax, rd, pos, limits)
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.85)
     ax.set_title(title or f"Crevasses (strain > {threshold:g}, above sea level) at t = {last['time']:.1f} s\n"
                  f"broken bonds: {pct:.2f} % of {len(broken)}")
     if own:
-        ax2.scatter(pos[:, 0], pos[:, 2], s=2, c="0.85", lw=0, zorder=1)
+        ax2.scatter(pos[:, 0], pos[:, 2], s=5, c="0.72", lw=0, zorder=1)
+        xs, top, base = profile_lines(rd.position0, d)
+        ax2.plot(xs, top, color="0.25", lw=1.0, label="ice surface at t = 0")
+        grounded = rd.config.bed.kind != "none"
+        ax2.plot(xs, base, color="saddlebrown" if grounded else "0.25", lw=1.2,
+                 label="ice base at t = 0 (the bed where grounded)" if grounded else "ice base at t = 0")
         if len(bb):
             sc = ax2.scatter(mid[bb, 0], mid[bb, 2], c=rd.broken_time[bb], s=10, marker="x", cmap="viridis",
                              zorder=3, lw=0.8)
-            cb2 = fig.colorbar(sc, ax=ax2, shrink=0.8)
-            cb2.set_label("time the bond broke (s)")
+            _colorbar(ax2, sc, "time the bond broke (s)")
         if water:
-            ax2.axhline(sea, color="tab:blue", lw=1.0)
-            ax2.text(pos[:, 0].min(), sea, " sea level", color="tab:blue", va="bottom", fontsize=8)
-        front = float(a.get("front_x", np.nan))
-        if np.isfinite(front):
-            ax2.axvline(front, color="k", lw=1.0, ls="--")
+            ax2.axhline(sea, color="tab:blue", lw=1.0, label="sea level")
         ax2.set_xlabel("x, along flow (m)")
         ax2.set_ylabel("z (m)")
         ax2.set_aspect("equal")
+        ax2.legend(loc="lower left", fontsize=8, framealpha=0.85)
         ax2.set_title(f"Side view: where bonds broke ({len(bb)} of {len(broken)})")
         fig.savefig(path, dpi=130)
         plt.close(fig)
 
 
-def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=None) -> None:
+#: Above this horizontal speed (m/day) the map shows moving pieces, not flow (fast outlet glaciers: ~10-50 m/day).
+FLOW_LIKE_SPEED = 100.0
+
+
+def speed_scale(rd: RunData, window: float) -> tuple[float, float] | None:
+    """(lo, hi) of the horizontal surface speed (m/day) of a run: 2nd percentile to maximum; None without frames."""
+    v = surface_velocity(rd, window)
+    if v is None:
+        return None
+    speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+    hi = max(float(speed.max()), 1e-6)
+    return max(float(np.percentile(speed, 2)), hi * 1e-6, 1e-6), hi
+
+
+def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=None, clim=None,
+                  limits=None) -> None:
+    """Horizontal speed of the surface particles, mean over the last ``window`` s (m/day, log colour scale).
+
+    The model is brittle-elastic (no creep), so these are the motions of settling, breaking and calved
+    ice over the window, not glacier flow; the caption says so. ``clim``: (lo, hi) m/day shared across
+    the panels of a comparison.
+    """
     plt = _plt()
     v = surface_velocity(rd, window)
     own = ax is None
     if own:
-        fig, ax = plt.subplots(figsize=(8, 4.8), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(8, 5.2), constrained_layout=True)
     if v is None:
         ax.text(0.5, 0.5, "needs at least two frames", transform=ax.transAxes, ha="center")
     else:
         from matplotlib.colors import LogNorm
 
         speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
-        # a log scale: the slowly settling ice and fast broken-off pieces are both readable
-        hi = max(float(speed.max()), 1e-6)
-        lo = max(float(np.percentile(speed, 2)), hi * 1e-6, 1e-6)
-        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=np.clip(speed, lo, hi), s=12, cmap="viridis",
+        lo, hi = clim if clim is not None else speed_scale(rd, window)
+        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=np.clip(speed, lo, hi), s=14, cmap="viridis",
                         lw=0, norm=LogNorm(vmin=lo, vmax=max(hi, lo * 1.01)))
-        cb = ax.figure.colorbar(sc, ax=ax, shrink=0.8)
-        cb.set_label("horizontal surface speed (m/day, log scale)")
-        _plan_axes(ax, rd, v["position"])
-        ax.set_title(title or f"Surface velocity, mean over {v['t0']:.1f}-{v['t1']:.1f} s")
+        _colorbar(ax, sc, "horizontal surface speed (m/day, log scale)")
+        _plan_axes(ax, rd, v["position"], limits)
+        ax.legend(loc="lower left", fontsize=8, framealpha=0.85)
+        ax.set_title(title or f"Surface speed, mean over t = {v['t0']:.1f}-{v['t1']:.1f} s "
+                     f"({v['window']:.2g} s window)")
+        fast = float(np.mean(speed > FLOW_LIKE_SPEED))
+        note = ("motion over the window of a brittle-elastic model (settling, fracture, calved pieces), not flow")
+        if fast > 0:
+            note += f"; {100 * fast:.0f} % of the surface moves faster than {FLOW_LIKE_SPEED:g} m/day"
+        import textwrap
+
+        ax.set_xlabel("x, along flow (m)\n" + "\n".join(textwrap.wrap(f"({note})", 95)), fontsize=9)
     if own:
         fig.savefig(path, dpi=130)
         plt.close(fig)
@@ -248,8 +348,10 @@ def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=N
 # entry points
 # --------------------------------------------------------------------------
 
-def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: bool = True) -> Path:
-    """Write DIR/post/ (figures, VTK, summary.json); returns that folder."""
+def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: bool = True,
+             gis: bool | None = None) -> Path:
+    """Write DIR/post/ (figures, VTK, summary.json; GeoTIFFs in post/gis when ``gis``, by default for grid
+    scenes); returns that folder."""
     folder = RunFolder(run_dir).require(results=True)
     out = folder.path / "post"
     out.mkdir(exist_ok=True)
@@ -262,6 +364,10 @@ def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: b
             from .vtk import write_vtk
 
             write_vtk(rd, out / "vtk")
+        if gis or (gis is None and rd.config.scene.kind == "grid"):
+            from .gis import write_gis
+
+            write_gis(rd, out / "gis", threshold, window)
     folder.write_summary(summary)
     return out
 
@@ -276,9 +382,17 @@ def compare_runs(run_dirs: list[Path], out: Path, labels=None, threshold: float 
         labels = labels or [_label(r.dir) for r in runs]
         plot_energy(runs, out / "energy_compare.png", labels)
         n = len(runs)
-        for name, fn in (("crevasse_compare.png", lambda rd, ax, lab: plot_crevasses(rd, None, threshold, ax,
-                                                                                      _crev_title(rd, lab))),
-                         ("velocity_compare.png", lambda rd, ax, lab: plot_velocity(rd, None, window, ax, lab))):
+        # one colour scale and one map extent per quantity across the panels, so they can be compared
+        vmax = max(crevasse_scale(rd, threshold) for rd in runs)
+        scales = [sc for sc in (speed_scale(rd, window) for rd in runs) if sc is not None]
+        clim = (min(sc[0] for sc in scales), max(sc[1] for sc in scales)) if scales else None
+        pad = max(float(rd.attrs["particle_diameter"]) for rd in runs)
+        limits = _extent([rd.frame(-1)["position"] for rd in runs] + [rd.position0 for rd in runs], pad)
+        for name, fn in (("crevasse_compare.png",
+                          lambda rd, ax, lab: plot_crevasses(rd, None, threshold, ax, _crev_title(rd, lab), vmax,
+                                                             limits)),
+                         ("velocity_compare.png",
+                          lambda rd, ax, lab: plot_velocity(rd, None, window, ax, lab, clim, limits))):
             fig, axes = plt.subplots(n, 1, figsize=(8, 3.2 * n), constrained_layout=True, squeeze=False)
             for rd, ax, lab in zip(runs, axes[:, 0], labels):
                 fn(rd, ax, lab)

@@ -152,6 +152,9 @@ def test_yade_batch_table(tmp_path):
     header = lines[0].split()
     assert header[:3] == ["description", "config", "out"] and "particles__diameter" in header
     assert len(lines) == 3
+    # the logs go under the sweep's folder, not into the working directory
+    assert f"--log '{tmp_path / 'out' / 'yade-batch-logs'}/@.log'" in p.stdout
+    assert (tmp_path / "out" / "yade-batch-logs").is_dir()
 
 
 @pytest.mark.yade
@@ -167,3 +170,20 @@ def test_batch_script_runs_one_table_line_under_yade(tmp_path):
     assert p.returncode == 0, p.stderr[-2000:]
     m = json.loads((tmp_path / "out" / "diameter=2.5" / "manifest.json").read_text())
     assert m["completed"] and m["n_particles"] > 0
+
+
+def test_sweep_progress_line_counts_and_estimates(tmp_path, make_config):
+    """done / running / failed / waiting, and an ETA from the work done (a running run counts its fraction)."""
+    from postprocess.runfolder import write_manifest
+    from yade_scripts.sweep import progress_line
+
+    cfg = make_config("run.duration=10")
+    for rid, status, t in (("a", "running", 5.0), ("b", "building", 0.0)):
+        d = tmp_path / rid
+        d.mkdir()
+        (d / "config.resolved.toml").write_text(cfg.to_toml())
+        write_manifest(d, dict(status=status, simulated_time=t, completed=False))
+    pending = [dict(run_id="a"), dict(run_id="b"), dict(run_id="c")]   # c: no folder yet
+    line = progress_line("s", pending, tmp_path, total=5, failed=1, elapsed=100.0)
+    # 2 finished (1 of them failed) + 0.5 of a: 2.5 of 5 runs in 100 s -> 100 s left
+    assert "1 done, 1 running, 1 failed, 2 waiting" in line and "ETA 1 min 40 s" in line

@@ -2,12 +2,14 @@
 
     hidem check CONFIG [--set k=v ...]            validate only (--engines: the scene's engine list)
     hidem run CONFIG --out DIR [--set k=v ...]    the two-phase run into a run folder
-    hidem run --resume DIR                        continue from the newest checkpoint
+    hidem run --resume DIR [--set run.duration=T] continue from the newest checkpoint (or extend a finished run)
+    hidem run CONFIG --from DIR --out NEW         start from another run's checkpoint (a branch)
     hidem post DIR [DIR ...] [--compare OUT]      figures, VTK, summary.json
     hidem sweep SWEEP --out DIR [--jobs N]        a parameter sweep (Dask)
     hidem export CONFIG --out FILE                the geometry as HiDEM's text grid
     hidem export CONFIG --hidem DIR               a HiDEM v2.1.1 case (geometry and inp.dat in HiDEM's frame)
     hidem import-hidem INP.DAT --out CONFIG.toml  a HiDEM input file as a configuration
+    hidem compare-hidem RUN CASE --out DIR        this run next to HiDEM's run of the same input
 
 Bad input prints one line per problem (no traceback) and exits with code 2;
 a numerically unstable run exits with code 3.
@@ -26,12 +28,13 @@ def _input_errors():
     from glacier_setup.geometry import GeometryError
     from glacier_setup.gridio import GridError
     from glacier_setup.hidem import HidemError
+    from postprocess.hidem_compare import CompareError
     from postprocess.runfolder import FolderError
 
     from .checkpoint import CheckpointError
     from .runner import RunError
 
-    return ConfigError, GeometryError, GridError, RunError, FolderError, CheckpointError, HidemError
+    return ConfigError, GeometryError, GridError, RunError, FolderError, CheckpointError, HidemError, CompareError
 
 
 def _fail(exc) -> int:
@@ -42,24 +45,51 @@ def _fail(exc) -> int:
 
 
 def cmd_check(args) -> int:
+    """Validate a configuration; unless --fast also build the scene and check it (its sanity, the step)."""
     from glacier_setup.config import load_config
+    from glacier_setup import sanity
 
     cfg = load_config(args.config, args.set)
-    msg = f"{args.config}: ok ({cfg.scene.kind}, d = {cfg.particles.diameter} m, {cfg.particles.lattice})"
-    if args.geometry:
-        from .runner import prepare
+    msg = f"{args.config}: ok ({cfg.scene.kind}, {_size_text(cfg)}, {cfg.particles.lattice})"
+    if args.fast:
+        for w in sanity.plausibility(cfg):
+            print(f"hidem: warning: {w}", file=sys.stderr)
+        print(msg + "; scene not built (--fast)")
+        return 0
+    from .runner import prepare
 
-        packing, info = prepare(cfg)
-        msg += (f"; {packing.n_particles} particles, {packing.n_bonds} bonds, critical dt "
-                f"{info['dt_critical']:.4g} s")
+    packing, info = prepare(cfg)
+    for w in info["warnings"]:
+        print(f"hidem: warning: {w}", file=sys.stderr)
+    msg += (f"; {packing.n_particles} particles, {packing.n_bonds} bonds, critical dt {info['dt_critical']:.4g} s, "
+            f"run dt {info['dt']:.4g} s")
     print(msg)
+    print(_cost_text(cfg, packing.n_particles, info["dt_critical"], info["dt"]))
     if args.engines:
-        from .runner import prepare
         from .simulation import ModelPlan
 
-        packing, _ = prepare(cfg)
         print_engines(ModelPlan(cfg, packing).engine_plan())
     return 0
+
+
+def _cost_text(cfg, n: int, dt_critical: float, dt_run: float) -> str:
+    """One line: the run's expected steps, wall time and memory (glacier_setup.costs, from the step benchmark)."""
+    from glacier_setup.costs import estimate
+    from .runner import format_duration
+
+    e = estimate(cfg, n, dt_critical, dt_run)
+    if e is None:
+        return ("estimate: no step benchmark (benchmarks/results/step.csv; make bench) to estimate the wall time "
+                "and memory from")
+    return (f"estimate: {e.steps:.3g} steps, about {format_duration(e.wall_s)} of wall time at "
+            f"{e.us_per_particle_step:.2f} us per particle-step and {e.memory_bytes / 2 ** 30:.2f} GB of memory "
+            f"(from {e.source}; run.threads = {cfg.run.threads})")
+
+
+def _size_text(cfg) -> str:
+    if cfg.particles.size_convention == "hidem_scale":
+        return f"HiDEM Scale {cfg.particles.diameter} m (sphere diameter {cfg.sphere_diameter:.4g} m)"
+    return f"d = {cfg.particles.diameter} m (HiDEM Scale {cfg.hidem_scale:.4g} m)"
 
 
 def print_engines(rows) -> None:
@@ -73,23 +103,26 @@ def cmd_run(args) -> int:
     from .runner import RunError, run_new, run_resume
 
     if args.resume:
-        if args.config or args.set or args.out:
-            raise RunError("--resume DIR takes no CONFIG, --set or --out (the run folder has its config)")
-        return run_resume(Path(args.resume), progress=not args.no_progress, quiet=args.quiet)
+        if args.config or args.out or args.from_dir:
+            raise RunError("--resume DIR takes no CONFIG, --out or --from (the run folder has its config; "
+                           "--set run.duration=T extends it)")
+        return run_resume(Path(args.resume), progress=not args.no_progress, quiet=args.quiet, overrides=args.set)
     if not args.config or not args.out:
         raise RunError("hidem run needs CONFIG and --out DIR (or --resume DIR)")
     from glacier_setup.config import load_config
 
     cfg = load_config(args.config, args.set)
     return run_new(cfg, Path(args.out), force=args.force, progress=not args.no_progress, quiet=args.quiet,
-                   config_file=str(args.config), overrides=args.set)
+                   config_file=str(args.config), overrides=args.set,
+                   from_dir=Path(args.from_dir) if args.from_dir else None)
 
 
 def cmd_post(args) -> int:
     from postprocess.post import compare_runs, post_run
 
     for d in args.dirs:
-        out = post_run(Path(d), window=args.window, threshold=args.threshold, vtk=not args.no_vtk)
+        out = post_run(Path(d), window=args.window, threshold=args.threshold, vtk=not args.no_vtk,
+                       gis=True if args.gis else None)
         print(f"{d}: wrote {out}")
     if args.compare:
         out = compare_runs([Path(d) for d in args.dirs], Path(args.compare))
@@ -136,9 +169,18 @@ def cmd_export(args) -> int:
 
 def cmd_import_hidem(args) -> int:
     from glacier_setup.config import load_config
-    from glacier_setup.hidem import config_from_inp, write_config
+    from glacier_setup.hidem import HidemError, config_from_inp, write_config
 
+    if args.keys:
+        from glacier_setup.hidem import hidem_keys_markdown
+
+        print(hidem_keys_markdown())
+        return 0
+    if not (args.inp and args.out):
+        raise HidemError("hidem import-hidem needs INP.DAT and --out CONFIG.toml (or --keys)")
     over, notes = config_from_inp(args.inp)
+    if args.initial:
+        over, notes = _weak_pattern_from_hidem(over, notes, args.initial, Path(args.out))
     out = write_config(over, notes, args.out, str(args.inp))
     load_config(out)  # the converted file must validate
     print(f"wrote {out} from {args.inp}; check it with: hidem check {out}")
@@ -147,14 +189,48 @@ def cmd_import_hidem(args) -> int:
     return 0
 
 
+def _weak_pattern_from_hidem(over: dict, notes: list, initial: str, out: Path):
+    """HiDEM's own weak bonds (its 0-step run ``initial``) as bonds.weak_file next to the configuration."""
+
+    from glacier_setup.packing import write_weak_file
+    from postprocess.hidem_compare import CompareError, _read, _to_model_frame
+
+    try:
+        h = _read(initial)
+    except CompareError as exc:
+        raise CompareError(f"--initial: {exc}") from None
+    x0 = _to_model_frame(h.x0)
+    mids = 0.5 * (x0[h.bonds[h.weak, 0]] + x0[h.bonds[h.weak, 1]])
+    path = out.with_name(out.stem + "_weak.txt")
+    write_weak_file(path, mids, f"the HiDEM run {initial}")
+    over = dict(over, **{"bonds.weak_file": str(path.resolve()), "bonds.porosity": 0.0})
+    notes = notes + [f"the weak bonds are HiDEM's own ({int(h.weak.sum())} of {h.n_bonds}, "
+                     f"{100 * h.weak.mean():.2f} %, from {initial}): bonds.weak_file = {path.name}"]
+    return over, notes
+
+
+def cmd_compare_hidem(args) -> int:
+    from postprocess.hidem_compare import write
+
+    out = Path(args.out)
+    write(args.run, args.case, out, initial=args.initial)
+    print((out / "hidem_compare.md").read_text(), end="")
+    print(f"wrote {out / 'hidem_compare.md'}, {out / 'hidem_compare.json'} and {out / 'hidem_compare.png'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hidem", description="HiDEM glacier fracture on YADE")
+    from glacier_setup import __version__
+
+    p.add_argument("--version", action="version", version=f"hidem {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     c = sub.add_parser("check", help="validate a configuration (no simulation)")
     c.add_argument("config")
     c.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
-    c.add_argument("--geometry", action="store_true", help="also build the packing and report its size")
+    c.add_argument("--geometry", action="store_true", help=argparse.SUPPRESS)  # the default now; kept for scripts
+    c.add_argument("--fast", action="store_true", help="validate the configuration only: do not build the scene")
     c.add_argument("--engines", action="store_true",
                    help="print the labelled YADE engines of the scene it would build (label, class, period, what)")
     c.set_defaults(func=cmd_check)
@@ -164,7 +240,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", help="run folder to create")
     r.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     r.add_argument("--force", action="store_true", help="overwrite an existing run folder")
-    r.add_argument("--resume", metavar="DIR", help="continue an interrupted run from its newest checkpoint")
+    r.add_argument("--resume", metavar="DIR", help="continue an interrupted run from its newest checkpoint "
+                                                   "(with --set run.duration=T: extend a finished one)")
+    r.add_argument("--from", dest="from_dir", metavar="DIR",
+                   help="start from the newest checkpoint of another run (same scene; fracture, run, output, "
+                        "damping, settle and drag settings may differ)")
     r.add_argument("--quiet", action="store_true", help="log only to DIR/log.txt")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
@@ -175,6 +255,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--window", type=float, default=1.0, help="s, averaging window of the velocity map (last W s)")
     q.add_argument("--threshold", type=float, default=0.01, help="crevasse strain threshold (seed: 0.01)")
     q.add_argument("--no-vtk", action="store_true", help="skip the ParaView files")
+    q.add_argument("--gis", action="store_true", help="also write GeoTIFF rasters (crevasse density, largest strain, "
+                                                      "surface speed) into post/gis/; always done for grid scenes")
     q.set_defaults(func=cmd_post)
 
     s = sub.add_parser("sweep", help="run a parameter sweep (one process per run, Dask)")
@@ -197,9 +279,20 @@ def build_parser() -> argparse.ArgumentParser:
     e.set_defaults(func=cmd_export)
 
     m = sub.add_parser("import-hidem", help="translate a HiDEM v2.1.1 input file into a configuration")
-    m.add_argument("inp", help="HiDEM's input file (inp.dat)")
-    m.add_argument("--out", required=True, help="the TOML configuration to write")
+    m.add_argument("inp", nargs="?", help="HiDEM's input file (inp.dat)")
+    m.add_argument("--out", help="the TOML configuration to write")
+    m.add_argument("--keys", action="store_true", help="print the table of every HiDEM v2.1.1 key and what it "
+                                                        "becomes here (Markdown), and stop")
+    m.add_argument("--initial", help="a 0-step HiDEM run of the same input: take its weak bonds (porosity) as "
+                                     "they are, written to <out>_weak.txt")
     m.set_defaults(func=cmd_import_hidem)
+
+    c = sub.add_parser("compare-hidem", help="a run of an imported HiDEM case next to HiDEM's own run of it")
+    c.add_argument("run", help="this model's run folder (of the configuration `hidem import-hidem` wrote)")
+    c.add_argument("case", help="the HiDEM case folder after HiDEM ran (its input, res/ and work/ folders)")
+    c.add_argument("--initial", help="a 0-step HiDEM run of the same input (its initial weak-bond pattern)")
+    c.add_argument("--out", required=True, help="folder for hidem_compare.{md,json,png}")
+    c.set_defaults(func=cmd_compare_hidem)
     return p
 
 

@@ -25,6 +25,7 @@ Exit codes: 0 done, 2 bad input, 3 the run stopped itself, 128+N interrupted by 
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -41,10 +42,11 @@ from pathlib import Path
 import numpy as np
 
 from glacier_setup import physics as ph
-from glacier_setup.config import Config, ConfigError, load_config
+from glacier_setup.config import Config, ConfigError
 from glacier_setup.geometry import GeometryError
 from glacier_setup.packing import Packing, build_packing
-from postprocess.runfolder import RunWriter, atomic_write_text, read_manifest, run_alive, write_manifest, write_pid
+from postprocess.runfolder import (RunFolder, RunWriter, atomic_write_text, read_manifest, run_alive, write_manifest,
+                                  write_pid)
 
 EXIT_OK, EXIT_INPUT, EXIT_UNSTABLE = 0, 2, 3
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -82,6 +84,19 @@ def versions() -> dict:
     return dict(python=platform.python_version(), numpy=np.__version__, scipy=scipy.__version__,
                 h5py=h5py.__version__, yade=yade_version(), hidem=glacier_setup.__version__,
                 platform=platform.platform())
+
+
+def map_attrs(geom) -> dict:
+    """run.h5 attributes that place the model frame on the input's map (postprocess.gis reads them).
+
+    ``crs`` (WKT, "" unknown), ``map_turned`` (the model's x, y = the map's y, -x), ``map_grid`` = [x0, dx, nx,
+    y0, dy, ny] of the input grid's nodes in the map frame (m; absent for synthetic scenes).
+    """
+    out = dict(crs=geom.crs or "", map_turned=bool(geom.map_turned))
+    if geom.map_grid is not None:
+        (x0, dx, nx), (y0, dy, ny) = geom.map_grid
+        out["map_grid"] = np.array([x0, dx, nx, y0, dy, ny], dtype=float)
+    return out
 
 
 def precheck(cfg: Config, packing: Packing) -> dict:
@@ -131,37 +146,95 @@ class _Signals:
             signal.signal(s, h)
 
 
-class Progress:
-    """Progress on stderr: a tqdm bar on a terminal, a line every ~5 % otherwise."""
+def format_duration(seconds: float) -> str:
+    """A wall-clock duration for people: "45 s", "3 min 20 s", "2 h 05 min" ("?" when unknown)."""
+    if not math.isfinite(seconds) or seconds < 0:
+        return "?"
+    s = int(round(seconds))
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s // 3600} h {(s % 3600) // 60:02d} min"
 
-    def __init__(self, total_time: float, enabled: bool = True):
-        self.total = total_time
-        self.enabled = enabled
+
+def remaining_steps(t: float, total: float, dt: float, settling: bool, after_time: float, dt_run: float) -> float:
+    """Steps left to simulated time ``total`` (s) from ``t`` (s): the settling phase at its step ``dt``
+    until ``after_time``, then the fracture phase at ``dt_run`` (fast settling runs at a larger step)."""
+    if dt <= 0:
+        return float("nan")
+    if settling and t < after_time < total:
+        return (after_time - t) / dt + (total - after_time) / dt_run
+    return max(total - t, 0.0) / (dt_run if not settling else dt)
+
+
+class Progress:
+    """Progress of a run: a one-line bar on a terminal, plain lines otherwise and always in log.txt.
+
+    The ETA is the remaining steps of each phase at its own step (:func:`remaining_steps`) over the
+    measured step rate (smoothed over the recent chunks). Plain lines come every 5 % of the simulated
+    time or every minute of wall time, whichever is first.
+    """
+
+    EVERY_PCT = 5
+    EVERY_WALL = 60.0
+
+    def __init__(self, total_time: float, enabled: bool = True, log: logging.Logger | None = None,
+                 after_time: float = 0.0, dt_run: float = 0.0):
+        self.total, self.enabled, self.log = total_time, enabled, log
+        self.after_time, self.dt_run = after_time, dt_run
         self.tty = sys.stderr.isatty()
         self.bar = None
-        self.last_pct = -1
+        self.rate = None
+        self.last_pct = -self.EVERY_PCT
+        self.last_wall = time.perf_counter()
         if enabled and self.tty:
             from tqdm import tqdm
 
-            self.bar = tqdm(total=total_time, unit="s(sim)", file=sys.stderr, dynamic_ncols=True,
-                            bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}] {postfix}")
+            self.bar = tqdm(total=1000, file=sys.stderr, dynamic_ncols=True, leave=True,
+                            bar_format="{percentage:3.0f}% |{bar}|")
+
+    def _file_only(self, line: str) -> None:
+        if self.log is None:
+            return
+        rec = self.log.makeRecord(self.log.name, logging.INFO, __file__, 0, line, None, None)
+        for h in self.log.handlers:
+            if isinstance(h, logging.FileHandler):
+                h.handle(rec)
 
     def update(self, t: float, it: int, broken: int, steps_per_s: float, phase: str, dt: float):
-        """Show simulated time t (s) of the total; the ETA is the remaining simulated time at the current
-        step dt (s) and step rate (the fracture phase usually runs at a smaller step than settling)."""
-        if not self.enabled:
-            return
-        eta = (self.total - t) / (dt * steps_per_s) if dt > 0 and steps_per_s > 0 else float("nan")
+        """Show simulated time ``t`` (s) of the total, ``steps_per_s`` the rate of the last chunk (1/s)."""
+        if steps_per_s > 0:
+            self.rate = steps_per_s if self.rate is None else 0.7 * self.rate + 0.3 * steps_per_s
+        left = remaining_steps(t, self.total, dt, phase == "settling", self.after_time, self.dt_run or dt)
+        eta = left / self.rate if self.rate else float("nan")
+        pct = 100.0 * min(t / self.total, 1.0) if self.total else 100.0
+        rate = f"{self.rate:.0f} steps/s" if self.rate else "- steps/s"
         if self.bar is not None:
-            self.bar.n = min(t, self.total)
-            self.bar.set_postfix_str(f"{steps_per_s:.0f} steps/s, ETA {eta:.0f} s, {broken} broken, {phase}",
-                                     refresh=True)
-            return
-        pct = int(100 * t / self.total) if self.total else 100
-        if pct >= self.last_pct + 5 or pct >= 100:
-            self.last_pct = pct
-            print(f"[hidem] t = {t:.3f}/{self.total:.3f} s ({pct}%), {steps_per_s:.0f} steps/s, "
-                  f"ETA {eta:.0f} s, {broken} bonds broken, {phase}", file=sys.stderr, flush=True)
+            text = f"t {t:.2f}/{self.total:g} s, ETA {format_duration(eta)}, {rate}, {broken} broken, {phase}"
+            self.bar.bar_format = "{percentage:3.0f}% |{bar}| " + text.replace("{", "(").replace("}", ")")
+            self.bar.n = int(round(10 * pct))
+            self.bar.refresh()
+        now = time.perf_counter()
+        if pct >= self.last_pct + self.EVERY_PCT or now - self.last_wall >= self.EVERY_WALL or pct >= 100:
+            self.last_pct = self.EVERY_PCT * math.floor(pct / self.EVERY_PCT)
+            self.last_wall = now
+            line = (f"progress: t = {t:.3f} of {self.total:g} s ({pct:.0f} %), step {it}, {rate}, "
+                    f"ETA {format_duration(eta)}, {broken} bonds broken, {phase}")
+            if self.bar is None and self.enabled and self.log is not None:
+                self.log.info(line)   # log.txt and (unless quiet) stderr
+            elif self.bar is None and self.enabled:
+                print(f"[hidem] {line}", file=sys.stderr, flush=True)
+            else:
+                self._file_only(line)
+
+    def redirect_logging(self):
+        """While the bar is shown, log lines go above it (no stale bar lines left on screen)."""
+        if self.bar is None or self.log is None:
+            return contextlib.nullcontext()
+        from tqdm.contrib.logging import logging_redirect_tqdm
+
+        return logging_redirect_tqdm(loggers=[self.log])
 
     def close(self):
         if self.bar is not None:
@@ -206,7 +279,8 @@ class Run:
                     hidem_scale=cfg.hidem_scale,
                     config=cfg.to_toml(), lattice=self.pk.lattice, fracture_after_time=cfg.fracture.after_time,
                     water_enabled=cfg.water.enabled,
-                    front_x=float(self.pk.geometry.front_x) if self.pk.geometry.front_x is not None else np.nan)
+                    front_x=float(self.pk.geometry.front_x) if self.pk.geometry.front_x is not None else np.nan,
+                    **map_attrs(self.pk.geometry))
 
     def _static(self) -> dict:
         N = self.pk.n_particles
@@ -232,6 +306,7 @@ class Run:
                 self.manifest["settle_dt"] = sim.phase.settle_dt
             if sim.phase.fracture_start_step is not None:
                 self.manifest["fracture_start_step"] = sim.phase.fracture_start_step
+                self.manifest["fracture_start_time"] = sim.phase.fracture_start_time
             if sim.phase.kinetic_energy_drop is not None:
                 self.manifest["kinetic_energy_drop_at_fracture"] = sim.phase.kinetic_energy_drop
         write_manifest(self.dir, self.manifest)
@@ -273,14 +348,12 @@ class Run:
         from .simulation import UnstableError
 
         sim, cfg, log = self.sim, self.cfg, self.log
-        prog = Progress(cfg.run.duration, self.progress_enabled)
+        prog = Progress(cfg.run.duration, self.progress_enabled, log, cfg.fracture.after_time, sim.dt_run)
         interval = cfg.run.checkpoint_interval
-        t_loop = time.perf_counter()
-        it0 = sim.iter
         status, code = "completed", EXIT_OK
         T = cfg.run.duration
         rate = 0.0
-        with _Signals() as sig:
+        with _Signals() as sig, prog.redirect_logging():
             try:
                 while sim.time < T - 0.5 * sim.dt:
                     n = self._chunk(T, rate)
@@ -291,8 +364,7 @@ class Run:
                     self.wall_stepping += dt_wall
                     if sim.iter > i_step and dt_wall > 0:
                         rate = (sim.iter - i_step) / dt_wall
-                    prog.update(sim.time, sim.iter, int(sim.broken.sum()),
-                                (sim.iter - it0) / max(time.perf_counter() - t_loop, 1e-9),
+                    prog.update(sim.time, sim.iter, int(sim.broken.sum()), rate,
                                 "settling" if sim.phase.settling else "fracture", sim.dt)
                     self.update_manifest()
                     if sig.received is not None:
@@ -301,6 +373,8 @@ class Run:
                         self.write_checkpoint("interval")
                 if sig.received is None:
                     sim.output.finish()
+                    if cfg.run.keep_final_checkpoint:
+                        self.write_checkpoint("final")   # a finished run can be extended or branched
             except UnstableError as exc:
                 status, code = "failed", EXIT_UNSTABLE
                 log.error(f"{exc.kind}: {exc.reason}")
@@ -328,21 +402,32 @@ class Run:
         (self.dir / ".pid").unlink(missing_ok=True)
         self.update_manifest(status=status, completed=False)
         self.writer.finalize(sim.output.series_arrays(), sim.broken_time, status, completed)
-        if completed:
+        if completed and not self.cfg.run.keep_final_checkpoint:
             for old in self.dir.glob("checkpoint_*"):
                 shutil.rmtree(old, ignore_errors=True)
             try:
                 (self.dir / "checkpoint.json").unlink()
             except FileNotFoundError:
                 pass
+        health, warnings = self.health_summary()
+        for w in warnings:
+            self.log.warning(f"health: {w}")
         self.update_manifest(status=status, completed=completed,
                              finished=datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                             engine_timings=self.engine_timings())
+                             engine_timings=self.engine_timings(), health=health)
         M = max(self.pk.n_bonds, 1)
         self.log.info(f"{status}: t = {sim.time:.4g} s, {sim.iter} steps, dt = {sim.dt:.4g} s, stepping wall time "
                       f"{self.wall_stepping:.1f} s ({1e6 * self.wall_stepping / max(sim.iter, 1) / max(self.pk.n_particles, 1):.2f}"
                       f" us per particle-step), broken bonds {int(sim.broken.sum())} "
                       f"({100.0 * sim.broken.sum() / M:.3f} %)")
+
+    def health_summary(self):
+        """glacier_setup.sanity.health_summary of the state now (see there)."""
+        from glacier_setup.sanity import health_summary
+
+        sim = self.sim
+        sim.state.invalidate()
+        return health_summary(self.cfg, self.pk.geometry, sim.state.get().pos, sim.broken_time)
 
     def engine_timings(self) -> dict:
         """Seconds spent in each labelled engine (YADE's timing stats; empty when timing is off)."""
@@ -360,16 +445,62 @@ class Run:
 # --------------------------------------------------------------------------
 
 def prepare(cfg: Config) -> tuple[Packing, dict]:
-    """Build the packing and run the YADE-free checks (raises ConfigError/GeometryError)."""
+    """Build the packing and run the YADE-free checks (raises ConfigError/GeometryError).
+
+    ``info``: ``dt_critical`` (s), ``dt`` (the run's step, s) and ``warnings``
+    (plausibility of the settings and sanity of the scene, glacier_setup.sanity;
+    errors among them are raised).
+    """
+    from glacier_setup import sanity
+
     packing = build_packing(cfg)
     info = precheck(cfg, packing)
+    from .simulation import ModelPlan
+
+    dt = ModelPlan(cfg, packing).dt_run
+    findings = sanity.plausibility(cfg) + sanity.scene_findings(cfg, packing, dt, info["dt_critical"])
+    findings += [sanity.Finding("warning", n) for n in packing.geometry.notes]
+    info.update(dt=dt, warnings=[f.message for f in sanity.raise_errors(findings)])
     return packing, info
 
 
+#: keys a branch (hidem run CONFIG --from DIR) may change: everything the checkpoint does not freeze
+BRANCH_SECTIONS = ("fracture", "run", "output", "damping", "settle", "drag")
+#: keys an extension (hidem run --resume DIR --set ...) may change: they cannot change what has been computed
+EXTEND_KEYS = ("run.duration", "run.checkpoint_interval", "run.threads", "run.max_speed")
+
+
+def config_differences(a: Config, b: Config) -> list[str]:
+    """Dotted keys whose values differ between two configurations."""
+    da, db = a.to_dict(), b.to_dict()
+    return [f"{sec}.{k}" for sec in da for k in da[sec] if da[sec][k] != db[sec][k]]
+
+
 def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, quiet: bool = False,
-            config_file: str | None = None, overrides: list[str] | None = None) -> int:
-    """Run a configuration into a new folder ``out``; returns the exit code."""
+            config_file: str | None = None, overrides: list[str] | None = None, from_dir: Path | None = None,
+            restart_note: str | None = None) -> int:
+    """Run a configuration into a new folder ``out``; returns the exit code.
+
+    ``from_dir``: start from the newest checkpoint of another run instead of
+    t = 0 (a branch): the scene must be the same (only keys of
+    BRANCH_SECTIONS may differ, run.seed excepted), the new folder starts with
+    the parent's frames and series up to the branch point, and its manifest
+    names the parent.
+    """
     out = Path(out)
+    parent = None
+    if from_dir is not None:
+        parent = RunFolder(from_dir).require(results=True)
+        if not parent.has_checkpoint:
+            raise RunError(f"{from_dir} has no checkpoint to branch from (a run keeps its final one with "
+                           "run.keep_final_checkpoint = true)")
+        if Path(from_dir).resolve() == out.resolve():
+            raise RunError("--from DIR and --out must be different folders")
+        bad = [k for k in config_differences(parent.config, cfg)
+               if k.split(".")[0] not in BRANCH_SECTIONS or k == "run.seed"]
+        if bad:
+            raise RunError(f"{out}: a branch of {from_dir} must model the same scene; these keys differ: "
+                           f"{', '.join(bad)} (a branch may change only [{'], ['.join(BRANCH_SECTIONS)}], not run.seed)")
     if run_alive(out):
         raise RunError(f"{out} is being run by process {(out / '.pid').read_text().strip()} right now")
     if out.exists() and any(out.iterdir()) and not force:
@@ -388,55 +519,122 @@ def run_new(cfg: Config, out: Path, force: bool = False, progress: bool = True, 
                         threads=cfg.run.threads, seed=cfg.run.seed, git=git_commit(), config_file=config_file,
                         overrides=list(overrides or []), dt_critical=info["dt_critical"],
                         started=datetime.now(timezone.utc).isoformat(timespec="seconds"),
-                        command=" ".join(sys.argv), packing_time_s=packing.timings["total"])
+                        command=" ".join(sys.argv), packing_time_s=packing.timings["total"],
+                        warnings=list(info["warnings"]), weak_bonds=int(packing.weak.sum()),
+                        particle_size=packing.size, hidem_scale=cfg.hidem_scale,
+                        size_convention=cfg.particles.size_convention)
     write_manifest(out, run.manifest)
     log.info(f"packing: {packing.n_particles} particles, {packing.n_bonds} bonds "
-             f"({packing.timings['total']:.2f} s), lattice {packing.lattice}, d = {packing.diameter} m")
+             f"({packing.timings['total']:.2f} s), lattice {packing.lattice}, d = {packing.diameter:.6g} m "
+             f"(HiDEM Scale {cfg.hidem_scale:.6g} m)" + (f", {int(packing.weak.sum())} weak bonds"
+                                                        if packing.weak.any() else ""))
+    for w in info["warnings"]:
+        log.warning(w)
+    if restart_note:
+        run.manifest["restarted"] = restart_note
+        log.warning(restart_note)
     np.random.seed(cfg.run.seed)
     from .simulation import Simulation
 
-    sim = Simulation(cfg, packing, log=log.info)
+    if parent is not None:
+        from . import checkpoint
+
+        meta = json.loads((parent.path / "checkpoint.json").read_text())
+        try:
+            sim, _ = checkpoint.load(cfg, packing, parent.path / meta["latest"], log=log.info, reconfigure=True)
+        except checkpoint.CheckpointError as exc:
+            raise RunError(str(exc)) from None
+        run.manifest["parent"] = dict(folder=str(parent.path.resolve()), checkpoint=meta["latest"], iter=sim.iter,
+                                      time=sim.time, changed=config_differences(parent.config, cfg))
+        log.info(f"branched from {parent.path} at t = {sim.time:.4g} s (step {sim.iter}); changed: "
+                 f"{', '.join(run.manifest['parent']['changed']) or 'nothing'}")
+    else:
+        sim = Simulation(cfg, packing, log=log.info)
     sim.O.timingEnabled = True
     run.manifest.update(dt=sim.dt_run, versions=versions(), setup_time_s=time.perf_counter() - t0, status="running",
                         dt_ratio_to_critical=sim.dt_run / sim.dt_critical, state_layer=sim.state.write_path)
     run.sim = sim
-    run.attach(sim, RunWriter(out, run._attrs(), run._static()))
+    writer = RunWriter(out, run._attrs(), run._static())
+    if parent is not None:
+        with parent.data() as prd:
+            writer.copy_frames_from(prd, sim.output.frame_index)
+    run.attach(sim, writer)
     run.log_engines()
-    sim.output.sample()
-    sim.health.keep()
-    sim.output.write(sim.output.arrays(), sim.time)
+    if parent is None:
+        sim.output.sample()
+        sim.health.keep()
+        sim.output.write(sim.output.arrays(), sim.time)
+    else:
+        sim.health.keep()
+        writer.publish(sim.output.series_arrays(), sim.broken_time, "running")
     run.update_manifest()
     log.info(f"running {cfg.run.duration} s of simulated time (fracture after {cfg.fracture.after_time} s), "
              f"dt = {sim.dt_run:.4g} s, damping {cfg.damping.mode}")
     return run.loop()
 
 
-def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int:
-    """Continue an interrupted run from its newest checkpoint; returns the exit code."""
+def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False, overrides: list[str] | None = None) -> int:
+    """Continue a run from its newest checkpoint; returns the exit code.
+
+    * interrupted, or died (the manifest says running but its process is gone):
+      from the newest checkpoint; without one, from t = 0 (and the log says so);
+    * completed: only to extend it, with ``overrides`` setting a longer
+      ``run.duration`` (and the other EXTEND_KEYS) from its final checkpoint;
+    * failed: refused (resuming would repeat the failure: branch with --from).
+    """
     run_dir = Path(run_dir)
+    folder = RunFolder(run_dir).require()
+    if folder.alive:
+        raise RunError(f"{run_dir} is being run by process {(run_dir / '.pid').read_text().strip()} right now")
+    status = folder.status
+    cfg = folder.config
+    overrides = list(overrides or [])
+    if overrides:
+        from glacier_setup.config import parse_override
+
+        pairs = [parse_override(o) for o in overrides]
+        bad = [k for k, _ in pairs if k not in EXTEND_KEYS]
+        if bad:
+            raise RunError(f"--resume --set may change only keys that cannot change what was computed "
+                           f"({', '.join(EXTEND_KEYS)}), not {', '.join(bad)}; to change those start a branch: "
+                           f"hidem run CONFIG --from {run_dir} --out NEW")
+        new = cfg.replace(**dict(pairs))
+        t_now = float(folder.manifest.get("simulated_time") or 0.0)
+        if new.run.duration < t_now - 1e-9:
+            raise RunError(f"run.duration = {new.run.duration:g} s is before the state the run has reached "
+                           f"(t = {t_now:g} s)")
+        cfg = new
+    if status == "completed" and not overrides:
+        raise RunError(f"{run_dir} is already complete; nothing to resume (extend it with --set run.duration=T)")
+    if status == "failed":
+        fail = folder.manifest.get("failure", {})
+        raise RunError(f"{run_dir} failed ({fail.get('kind', 'failed')}: {fail.get('reason', '?')}); resuming would "
+                       f"repeat it: change the settings and branch with hidem run CONFIG --from {run_dir} --out NEW")
     ptr = run_dir / "checkpoint.json"
     if not ptr.exists():
-        try:
-            m = read_manifest(run_dir)
-        except FileNotFoundError:
-            raise RunError(f"{run_dir} is not a run folder (no manifest.json)") from None
-        if m.get("completed"):
-            raise RunError(f"{run_dir} is already complete; nothing to resume")
-        raise RunError(f"{run_dir} has no checkpoint to resume from (status {m.get('status')!r})")
+        if status == "completed":
+            raise RunError(f"{run_dir} kept no final checkpoint (run.keep_final_checkpoint = false): it cannot be "
+                           "extended; run it again with the longer run.duration")
+        note = (f"{run_dir} has no checkpoint (status {status!r}: the process stopped before its first one): "
+                "restarting from t = 0")
+        return run_new(cfg, run_dir, force=True, progress=progress, quiet=quiet, restart_note=note,
+                       config_file=folder.manifest.get("config_file"), overrides=folder.manifest.get("overrides"))
     meta = json.loads(ptr.read_text())
     for stale in list(run_dir.glob(".*.tmp*")) + list((run_dir / "frames").glob(".*.tmp*")):
         if stale.is_dir():
             shutil.rmtree(stale, ignore_errors=True)
         else:
             stale.unlink(missing_ok=True)
-    cfg = load_config(run_dir / "config.resolved.toml")
     packing, info = prepare(cfg)
-    if run_alive(run_dir):
-        raise RunError(f"{run_dir} is being run by process {(run_dir / '.pid').read_text().strip()} right now")
+    if overrides:
+        atomic_write_text(run_dir / "config.resolved.toml", cfg.to_toml())
     write_pid(run_dir)
     log = _logger(run_dir, quiet)
     run = Run(cfg, run_dir, packing, log, progress)
     run.manifest = read_manifest(run_dir)
+    if status == "died":
+        log.warning(f"the previous process of this run is gone (its manifest still said "
+                    f"{run.manifest.get('status')!r}): resuming from the newest checkpoint")
     from . import checkpoint
 
     try:
@@ -448,27 +646,21 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False) -> int
     run.wall_stepping = float(run_state.get("wall_stepping", 0.0))
     run.sim = sim
     writer = RunWriter(run_dir, run._attrs(), None)
-    writer.frames = [(i, t) for i, t in _existing_frames(run_dir) if i < sim.output.frame_index]
+    writer.frames = [(i, t) for i, t in writer.unpack() if i < sim.output.frame_index]
     run.attach(sim, writer)
     run.log_engines()
-    run.manifest.setdefault("resumed", []).append(dict(iter=sim.iter, time=sim.time,
-                                                       at=datetime.now(timezone.utc).isoformat(timespec="seconds")))
+    entry = dict(iter=sim.iter, time=sim.time, at=datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    if overrides:
+        entry["set"] = overrides
+        run.manifest.pop("finished", None)
+        log.info(f"extending to run.duration = {cfg.run.duration:g} s ({', '.join(overrides)})")
+    run.manifest.setdefault("resumed", []).append(entry)
     run.update_manifest(status="running", completed=False)
     log.info(f"resumed from {meta['latest']} at t = {sim.time:.4g} s (step {sim.iter})")
+    if sim.time >= cfg.run.duration - 0.5 * sim.dt:
+        (run_dir / ".pid").unlink(missing_ok=True)
+        raise RunError(f"{run_dir} has reached run.duration = {cfg.run.duration:g} s already")
     return run.loop()
-
-
-def _existing_frames(run_dir: Path):
-    import h5py
-
-    out = []
-    for p in sorted((run_dir / "frames").glob("*.h5")):
-        try:
-            with h5py.File(p, "r") as f:
-                out.append((int(p.stem), float(f.attrs["time"])))
-        except (OSError, ValueError, KeyError):
-            continue
-    return out
 
 
 __all__ = ["run_new", "run_resume", "prepare", "RunError", "EXIT_OK", "EXIT_INPUT", "EXIT_UNSTABLE",

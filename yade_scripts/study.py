@@ -79,13 +79,10 @@ def _cost(s: dict) -> float:
 
 
 def _bench_largest(column: str, threads: str | None = None) -> float | None:
-    """``column`` of benchmarks/bench_step.py's largest block (optionally at one thread count), or None."""
-    path = ROOT / "benchmarks" / "results" / "step.csv"
-    if not path.exists():
-        return None
-    import csv
+    """``column`` of benchmarks/bench_step.py's largest block (default physics, optionally at one thread count)."""
+    from glacier_setup.costs import step_rows
 
-    rows = [r for r in csv.DictReader(path.open()) if threads is None or r["threads"] == threads]
+    rows = [r for r in step_rows() if threads is None or r["threads"] == threads]
     if not rows:
         return None
     return float(max(rows, key=lambda r: int(r["n_particles"]))[column])
@@ -98,7 +95,7 @@ def measured_memory_per_particle() -> float | None:
 
 def measured_step_cost() -> float | None:
     """us per particle-step of the default physics (1 thread) at bench_step.py's largest block, or None."""
-    return _bench_largest("viscous5_us_per_particle_step", threads="1")  # the default: viscous every 5 steps
+    return _bench_largest("full_us_per_particle_step", threads="1")
 
 
 def seed_size_estimates(us_per_particle_step: float) -> list[dict]:

@@ -6,6 +6,7 @@ A sweep file (TOML)::
     base = "../demo.toml"          # base configuration (relative to the sweep file)
     mode = "product"               # "product" (every combination) | "zip" (axes side by side)
     replicates = 1                 # runs per point; replicate k uses run.seed = base seed + k
+    from = "runs/settled"          # optional: every point starts from this run's checkpoint (hidem run --from)
     [axes]                         # dotted config keys -> lists of values
     "particles.diameter" = [12.0, 10.0]
     [set]                          # fixed overrides for every run (optional)
@@ -17,8 +18,10 @@ process writing ``OUT/<run_id>/``; ``OUT/summary.csv`` gets one row per run
 (parameters, status, metrics from the post-processing summary, cost) and is
 rewritten atomically after every finished run.
 
-Resuming: a run whose manifest says completed is skipped; an interrupted run
-with a checkpoint continues with ``--resume``; anything else starts afresh. A
+Resuming: a run whose manifest says completed is skipped; an interrupted (or
+died) run with a checkpoint continues with ``--resume``; anything else starts afresh.
+With ``from``, one settled state is shared: the points may change only what a
+branch may change (fracture, run, output, damping, settle and drag keys). A
 failing run is recorded with its error and does not stop the others.
 
 Distribution: a Dask ``LocalCluster`` in this process (inproc transport, no
@@ -44,7 +47,7 @@ from glacier_setup.config import ConfigError, load_config, schema_keys
 
 from postprocess.runfolder import atomic_write_text
 
-SWEEP_KEYS = {"base", "mode", "replicates", "name"}
+SWEEP_KEYS = {"base", "mode", "replicates", "name", "from"}
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -103,10 +106,21 @@ def load_sweep(path: Path) -> dict:
     if mode == "zip" and axes and len({len(v) for v in axes.values() if isinstance(v, list)}) > 1:
         errors.append(f"{path}: sweep.mode = \"zip\" needs axes of equal length, got "
                       + ", ".join(f"{k}: {len(v)}" for k, v in axes.items()))
+    src = sw.get("from")
+    from_dir = None
+    if src is not None:
+        from postprocess.runfolder import FolderError, RunFolder
+
+        from_dir = (path.parent / src).resolve()
+        try:
+            if not RunFolder(from_dir).require(results=True).has_checkpoint:
+                errors.append(f"{path}: sweep.from = {src!r}: {from_dir} has no checkpoint to start from")
+        except FolderError as exc:
+            errors.append(f"{path}: sweep.from = {src!r}: {exc}")
     if errors:
         raise SweepError(errors)
     return dict(base=base_path, mode=mode, replicates=reps, axes=axes, fixed=fixed,
-                name=sw.get("name", path.stem))
+                name=sw.get("name", path.stem), from_dir=from_dir)
 
 
 def _suggest(key: str, known) -> str:
@@ -172,8 +186,13 @@ def validate_points(sweep: dict, points: list[dict]) -> list:
 # one run (executed on a Dask worker)
 # --------------------------------------------------------------------------
 
-def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: str) -> dict:
-    """Run (or resume) one sweep point in its own process; returns a result row (never raises)."""
+def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: str,
+              from_dir: str | None = None) -> dict:
+    """Run (or resume) one sweep point in its own process; returns a result row (never raises).
+
+    ``from_dir``: the point starts from that run's checkpoint (``hidem run --from``), e.g. one settled state
+    shared by every point of the sweep.
+    """
     run_dir = Path(run_dir)
     t0 = time.time()
     manifest = run_dir / "manifest.json"
@@ -191,7 +210,7 @@ def run_point(config_file: str, run_dir: str, hidem_python: str, project_root: s
         cmd = [hidem_python, "-m", "yade_scripts.cli", "run", "--resume", str(run_dir), "--quiet", "--no-progress"]
     else:
         cmd = [hidem_python, "-m", "yade_scripts.cli", "run", config_file, "--out", str(run_dir), "--force",
-               "--quiet", "--no-progress"]
+               "--quiet", "--no-progress"] + (["--from", str(from_dir)] if from_dir else [])
     try:
         p = subprocess.run(cmd, cwd=project_root, capture_output=True, text=True)
         code, err = p.returncode, p.stderr
@@ -250,6 +269,8 @@ def _status(run_dir: Path) -> str:
     try:
         if folder.completed:
             return "completed"
+        if folder.status == "failed":
+            return "restart"   # resuming would repeat the failure
     except ValueError:
         return "new"
     if folder.has_checkpoint:
@@ -289,11 +310,22 @@ def write_summary(out: Path, rows: list[dict]) -> None:
     atomic_write_text(out / "summary.csv", buf.getvalue())
 
 
+def yade_batch_command(table: str, out_dir: Path) -> str:
+    """The yade-batch command line that keeps its logs under the sweep's folder (not the working directory).
+
+    yade-batch's ``--log FORMAT`` names each job's log (``@``: the table's description column, here the run id)
+    and ``--global-log`` takes its own output.
+    """
+    logs = Path(out_dir) / "yade-batch-logs"
+    return (f"yade-batch --log '{logs}/@.log' --global-log '{logs}/yade-batch.log' {table} "
+            "yade_scripts/batch.py")
+
+
 def yade_batch_table(sweep: dict, points: list[dict], out_dir: Path) -> str:
     """The yade-batch table: description, config file, output folder, one column per dotted key."""
     keys = sorted({k for p in points for k in p["overrides"]})
     cols = ["description", "config", "out"] + [k.replace(".", "__") for k in keys]
-    lines = ["# yade-batch table written by hidem sweep; run: yade-batch THIS_FILE yade_scripts/batch.py",
+    lines = [f"# yade-batch table written by hidem sweep; run: {yade_batch_command('THIS_FILE', out_dir)}",
              " ".join(cols)]
     for p in points:
         vals = [p["run_id"], repr(str(sweep["base"])), repr(str(out_dir / p["run_id"]))]
@@ -302,6 +334,38 @@ def yade_batch_table(sweep: dict, points: list[dict], out_dir: Path) -> str:
             vals.append(v if v == "*" else repr(v).replace(" ", ""))
         lines.append(" ".join(vals))
     return "\n".join(lines) + "\n"
+
+
+#: s between the sweep's progress lines while no run finishes
+PROGRESS_EVERY = 60.0
+
+
+def progress_line(name: str, pending: list[dict], out: Path, total: int, failed: int, elapsed: float) -> str:
+    """One line of sweep progress: done / running / failed / waiting and an ETA.
+
+    Running runs are those whose manifest says "running"; their simulated time (manifest
+    ``simulated_time`` against ``run.duration``) gives the fraction done of each. ETA = elapsed x
+    (work left / work done), counting a finished run as 1 and a running one as its fraction.
+    """
+    from postprocess.runfolder import RunFolder
+
+    running, frac = 0, 0.0
+    for p in pending:
+        folder = RunFolder(out / p["run_id"])
+        try:
+            m = folder.manifest
+            if m.get("status") == "running":
+                running += 1
+                frac += min(1.0, float(m.get("simulated_time", 0.0)) / float(folder.config.run.duration))
+        except (ValueError, OSError):
+            continue
+    done = total - len(pending)
+    work = done + frac
+    eta = elapsed * (total - work) / work if work > 0 else float("nan")
+    from .runner import format_duration
+
+    return (f"sweep {name}: {done - failed} done, {running} running, {failed} failed, "
+            f"{len(pending) - running} waiting; elapsed {format_duration(elapsed)}, ETA {format_duration(eta)}")
 
 
 def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None, batch_table: str | None = None,
@@ -313,7 +377,9 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
     out = Path(out).resolve()
     if batch_table:
         Path(batch_table).write_text(yade_batch_table(sweep, points, out))
-        print(f"wrote yade-batch table {batch_table} ({len(points)} runs)")
+        (out / "yade-batch-logs").mkdir(parents=True, exist_ok=True)
+        print(f"wrote yade-batch table {batch_table} ({len(points)} runs); run it with\n  "
+              f"{yade_batch_command(str(batch_table), out)}")
         return 0
     if dry_run:
         for p, c in zip(points, cfgs):
@@ -327,7 +393,8 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
     rows = {p["run_id"]: _row(p, dict(status=_status(out / p["run_id"])), out / p["run_id"]) for p in points}
     write_summary(out, list(rows.values()))
 
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, LocalCluster, wait
+    from distributed.utils import TimeoutError as DaskTimeout
 
     cluster = None
     if scheduler:
@@ -344,20 +411,30 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
         futures = {}
         for p in points:
             f = client.submit(run_point, str(cfg_dir / f"{p['run_id']}.toml"), str(out / p["run_id"]), sys.executable,
-                              str(PROJECT_ROOT), key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
+                              str(PROJECT_ROOT), str(sweep["from_dir"]) if sweep["from_dir"] else None,
+                              key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
             futures[f] = p
-        for fut in as_completed(futures):
-            p = futures[fut]
+        pending, t_start, done_walls = set(futures), time.time(), []
+        while pending:
             try:
-                res = fut.result()
-            except Exception as exc:  # a worker died: record it, go on
-                res = dict(status="failed", exit_code=-1, error=f"worker error: {exc}")
-            rows[p["run_id"]] = _row(p, res, out / p["run_id"])
-            write_summary(out, list(rows.values()))
-            if res.get("status") != "completed":
-                failed += 1
-            print(f"  {p['run_id']}: {res.get('status')}" + (f" ({res['error']})" if res.get("error") else ""),
-                  file=sys.stderr)
+                finished, pending = wait(pending, timeout=PROGRESS_EVERY, return_when="FIRST_COMPLETED")
+            except DaskTimeout:
+                finished = set()
+            for fut in finished:
+                p = futures[fut]
+                try:
+                    res = fut.result()
+                except Exception as exc:  # a worker died: record it, go on
+                    res = dict(status="failed", exit_code=-1, error=f"worker error: {exc}")
+                rows[p["run_id"]] = _row(p, res, out / p["run_id"])
+                write_summary(out, list(rows.values()))
+                if res.get("status") != "completed":
+                    failed += 1
+                done_walls.append(time.time() - t_start)
+                print(f"  {p['run_id']}: {res.get('status')}" + (f" ({res['error']})" if res.get("error") else ""),
+                      file=sys.stderr)
+            print(progress_line(sweep["name"], [futures[f] for f in pending], out, len(points), failed,
+                                time.time() - t_start), file=sys.stderr, flush=True)
     except KeyboardInterrupt:
         print("sweep interrupted: runs in progress write checkpoints; call hidem sweep again to resume",
               file=sys.stderr)
