@@ -234,7 +234,7 @@ CHECKS: list[Check] = [
     Check("porous_nu", "Elastic constants (calibration)", "HCP with 10 % weak bonds: nu_xy - nu_xy intact",
           (_CAL_POROUS, _CAL_INTACT), lambda rs: rs[0]["nu_xy"] - rs[1]["nu_xy"], lambda rs: 0.0,
           Tolerance("abs", 0.03), "random dilution of all bond directions alike keeps nu (to first order in f)",
-          "effective-medium theory (isotropic dilution)", report=True, d=1.0),
+          "effective-medium theory (isotropic dilution)", d=1.0),
     Check("block_E", "Elastic constants (calibration)", "Finite 16 x 8 x 8 block, E along x",
           (("uniaxial_block", dict(size=[16, 8, 8], axis=0)),), lambda rs: rs[0]["E_block"], lambda rs: E,
           Tolerance("range", (0.90, 1.0), scaled=True),
