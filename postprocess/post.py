@@ -119,6 +119,14 @@ def surface_velocity(rd: RunData, window: float = 1.0):
 # figures
 # --------------------------------------------------------------------------
 
+def _legend_above(ax):
+    """The legend in one row just above the axes (between them and the title): it never hides data."""
+    h, lab = ax.get_legend_handles_labels()
+    if h:
+        ax.legend(h, lab, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=min(len(h), 3), fontsize=8,
+                  frameon=False, borderaxespad=0.2)
+
+
 def _colorbar(ax, mappable, label: str):
     """A colour bar glued to the right edge of ``ax`` (also for equal-aspect maps, where a normal one floats)."""
     cax = ax.inset_axes([1.015, 0.0, 0.022, 1.0])
@@ -200,15 +208,47 @@ def profile_lines(position0: np.ndarray, d: float) -> tuple[np.ndarray, np.ndarr
     return xc[ok], top[ok] + 0.5 * d, bot[ok] - 0.5 * d
 
 
-def _plan_axes(ax, rd: RunData, pos: np.ndarray, limits=None):
-    d = float(rd.attrs["particle_diameter"])
-    fx, fy = front_line(rd.position0, d)
-    ax.plot(fx, fy, color="k", lw=1.0, ls="--", label="front at t = 0", zorder=4)
-    ax.set_xlabel("x, along flow (m)")
-    ax.set_ylabel("y, across flow (m)")
+class PlanFrame:
+    """How plan views are drawn: the model frame in metres (synthetic scenes), or the input grid's own map
+    frame in km for grid scenes (easting / northing when the input carried a CRS), turned back when the model
+    frame was turned from it (postprocess.gis.to_map)."""
+
+    def __init__(self, rd: RunData):
+        a = rd.attrs
+        self.map = a.get("map_grid") is not None
+        self.turned = bool(a.get("map_turned", False))
+        crs = str(a.get("crs", "") or "")
+        self.scale = 1e-3 if self.map else 1.0
+        if not self.map:
+            self.labels = ("x, along flow (m)", "y, across flow (m)")
+        elif crs:
+            self.labels = ("easting (km)", "northing (km)")
+        else:
+            self.labels = ("x of the input grid (km)", "y of the input grid (km)")
+        self.d = float(a["particle_diameter"]) * self.scale
+
+    def __call__(self, pts: np.ndarray) -> np.ndarray:
+        """(N, 2+) model-frame points (m) -> (N, 2) plotted coordinates."""
+        if not self.map:
+            return np.asarray(pts)[:, :2]
+        from .gis import to_map
+
+        return to_map(np.asarray(pts)[:, :2], self.turned) * self.scale
+
+
+def _plan_axes(ax, rd: RunData, pos: np.ndarray, limits=None, frame: "PlanFrame | None" = None):
+    """Front line, labels, equal aspect and limits of a plan view; ``pos`` already in the plotted frame."""
+    frame = frame or PlanFrame(rd)
+    fx, fy = front_line(rd.position0, float(rd.attrs["particle_diameter"]))
+    f = frame(np.column_stack([fx, fy]))
+    ax.plot(f[:, 0], f[:, 1], color="k", lw=1.0, ls="--", label="front at t = 0", zorder=4)
+    ax.set_xlabel(frame.labels[0])
+    ax.set_ylabel(frame.labels[1])
     ax.set_aspect("equal")
+    if frame.map:   # whole map coordinates, never an offset ("-1.2e3" above the axis)
+        ax.ticklabel_format(useOffset=False, style="plain")
     if limits is None:
-        limits = _extent([pos], d)
+        limits = _extent([pos], frame.d)
     ax.set_xlim(*limits[0])
     ax.set_ylim(*limits[1])
 
@@ -248,45 +288,52 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
         fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 8), constrained_layout=True,
                                       gridspec_kw=dict(height_ratios=[1, 1.2]))
     above = pos[:, 2] > sea if water else np.ones(len(pos), bool)
-    ax.scatter(pos[above, 0], pos[above, 1], s=5, c="0.72", lw=0, zorder=1)
+    frame = PlanFrame(rd)
+    p2 = frame(pos)
+    ax.scatter(p2[above, 0], p2[above, 1], s=5, c="0.72", lw=0, zorder=1)
     pct = 100.0 * broken.mean() if len(broken) else 0.0
     mid = 0.5 * (pos[pairs[:, 0]] + pos[pairs[:, 1]])
     bb = np.flatnonzero(broken)
     bb_above = bb[mid[bb, 2] > sea] if water else bb
     vmax = vmax if vmax is not None else crevasse_scale(rd, threshold)
-    seg = np.stack([pos[pairs[crev, 0], :2], pos[pairs[crev, 1], :2]], axis=1) if len(crev) else np.zeros((0, 2, 2))
+    seg = np.stack([p2[pairs[crev, 0]], p2[pairs[crev, 1]]], axis=1) if len(crev) else np.zeros((0, 2, 2))
     lc = LineCollection(seg, array=strain[crev], cmap="plasma", linewidths=2.0, zorder=2)
     lc.set_clim(threshold, vmax)
     ax.add_collection(lc)
     _colorbar(ax, lc, "bond strain (1)")
     if not len(crev):
         ax.text(0.5, 0.92, f"no bond above sea level with strain > {threshold:g}", transform=ax.transAxes,
-                ha="center", va="top", color="0.3", fontsize=9)
+                ha="center", va="top", color="0.3", fontsize=9, zorder=5,
+                bbox=dict(facecolor="white", edgecolor="none", alpha=0.85))
     if len(bb_above):
-        ax.plot(mid[bb_above, 0], mid[bb_above, 1], "x", color="k", ms=4, mew=0.8, zorder=3,
+        m2 = frame(mid[bb_above])
+        ax.plot(m2[:, 0], m2[:, 1], "x", color="k", ms=4, mew=0.8, zorder=3,
                 label=f"broken bonds above sea level ({len(bb_above)})")
-    _plan_axes(ax, rd, pos, limits)
-    ax.legend(loc="lower left", fontsize=8, framealpha=0.85)
+    _plan_axes(ax, rd, p2, limits, frame)
+    _legend_above(ax)
     ax.set_title(title or f"Crevasses (strain > {threshold:g}, above sea level) at t = {last['time']:.1f} s\n"
-                 f"broken bonds: {pct:.2f} % of {len(broken)}")
+                 f"broken bonds: {pct:.2f} % of {len(broken)}", pad=20)
     if own:
-        ax2.scatter(pos[:, 0], pos[:, 2], s=5, c="0.72", lw=0, zorder=1)
+        # map scenes: along-flow distance from the modelled ice's upstream edge (map coordinates would need an
+        # offset on this equal-aspect metre axis)
+        x0 = float(rd.position0[:, 0].min()) if frame.map else 0.0
+        ax2.scatter(pos[:, 0] - x0, pos[:, 2], s=5, c="0.72", lw=0, zorder=1)
         xs, top, base = profile_lines(rd.position0, d)
-        ax2.plot(xs, top, color="0.25", lw=1.0, label="ice surface at t = 0")
+        ax2.plot(xs - x0, top, color="0.25", lw=1.0, label="ice surface at t = 0")
         grounded = rd.config.bed.kind != "none"
-        ax2.plot(xs, base, color="saddlebrown" if grounded else "0.25", lw=1.2,
+        ax2.plot(xs - x0, base, color="saddlebrown" if grounded else "0.25", lw=1.2,
                  label="ice base at t = 0 (the bed where grounded)" if grounded else "ice base at t = 0")
         if len(bb):
-            sc = ax2.scatter(mid[bb, 0], mid[bb, 2], c=rd.broken_time[bb], s=10, marker="x", cmap="viridis",
+            sc = ax2.scatter(mid[bb, 0] - x0, mid[bb, 2], c=rd.broken_time[bb], s=10, marker="x", cmap="viridis",
                              zorder=3, lw=0.8)
             _colorbar(ax2, sc, "time the bond broke (s)")
         if water:
             ax2.axhline(sea, color="tab:blue", lw=1.0, label="sea level")
-        ax2.set_xlabel("x, along flow (m)")
+        ax2.set_xlabel("along flow from the upstream edge of the ice (m)" if frame.map else "x, along flow (m)")
         ax2.set_ylabel("z (m)")
         ax2.set_aspect("equal")
-        ax2.legend(loc="lower left", fontsize=8, framealpha=0.85)
-        ax2.set_title(f"Side view: where bonds broke ({len(bb)} of {len(broken)})")
+        _legend_above(ax2)
+        ax2.set_title(f"Side view: where bonds broke ({len(bb)} of {len(broken)})", pad=20)
         fig.savefig(path, dpi=130)
         plt.close(fig)
 
@@ -325,20 +372,22 @@ def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=N
 
         speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
         lo, hi = clim if clim is not None else speed_scale(rd, window)
-        sc = ax.scatter(v["position"][:, 0], v["position"][:, 1], c=np.clip(speed, lo, hi), s=14, cmap="viridis",
+        frame = PlanFrame(rd)
+        p2 = frame(v["position"])
+        sc = ax.scatter(p2[:, 0], p2[:, 1], c=np.clip(speed, lo, hi), s=14, cmap="viridis",
                         lw=0, norm=LogNorm(vmin=lo, vmax=max(hi, lo * 1.01)))
         _colorbar(ax, sc, "horizontal surface speed (m/day, log scale)")
-        _plan_axes(ax, rd, v["position"], limits)
-        ax.legend(loc="lower left", fontsize=8, framealpha=0.85)
+        _plan_axes(ax, rd, p2, limits, frame)
+        _legend_above(ax)
         ax.set_title(title or f"Surface speed, mean over t = {v['t0']:.1f}-{v['t1']:.1f} s "
-                     f"({v['window']:.2g} s window)")
+                     f"({v['window']:.2g} s window)", pad=20)
         fast = float(np.mean(speed > FLOW_LIKE_SPEED))
         note = ("motion over the window of a brittle-elastic model (settling, fracture, calved pieces), not flow")
         if fast > 0:
             note += f"; {100 * fast:.0f} % of the surface moves faster than {FLOW_LIKE_SPEED:g} m/day"
         import textwrap
 
-        ax.set_xlabel("x, along flow (m)\n" + "\n".join(textwrap.wrap(f"({note})", 95)), fontsize=9)
+        ax.set_xlabel(frame.labels[0] + "\n" + "\n".join(textwrap.wrap(f"({note})", 95)), fontsize=9)
     if own:
         fig.savefig(path, dpi=130)
         plt.close(fig)
@@ -386,8 +435,10 @@ def compare_runs(run_dirs: list[Path], out: Path, labels=None, threshold: float 
         vmax = max(crevasse_scale(rd, threshold) for rd in runs)
         scales = [sc for sc in (speed_scale(rd, window) for rd in runs) if sc is not None]
         clim = (min(sc[0] for sc in scales), max(sc[1] for sc in scales)) if scales else None
-        pad = max(float(rd.attrs["particle_diameter"]) for rd in runs)
-        limits = _extent([rd.frame(-1)["position"] for rd in runs] + [rd.position0 for rd in runs], pad)
+        frames = [PlanFrame(rd) for rd in runs]
+        pad = max(f.d for f in frames)
+        limits = _extent([f(rd.frame(-1)["position"]) for f, rd in zip(frames, runs)]
+                         + [f(rd.position0) for f, rd in zip(frames, runs)], pad)
         for name, fn in (("crevasse_compare.png",
                           lambda rd, ax, lab: plot_crevasses(rd, None, threshold, ax, _crev_title(rd, lab), vmax,
                                                              limits)),
