@@ -82,7 +82,7 @@ def rasters(rd: RunData, threshold: float = 0.01, window: float = 1.0) -> dict:
     out["max_strain_above_sea_level"] = np.where(np.isfinite(mx), mx, np.nan)
     v = surface_velocity(rd, window)
     if v is not None:
-        speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+        speed = mt.horizontal_speed_per_day(v["velocity"])
         js, is_, oks = cell_index(xs, ys, to_map(v["position"], turned))
         tot, n = np.zeros(shape), np.zeros(shape)
         np.add.at(tot, (js[oks], is_[oks]), speed[oks])

@@ -40,6 +40,11 @@ def window_velocity(pos_a: np.ndarray, pos_b: np.ndarray, t_a: float, t_b: float
     return (pos_b - pos_a) / (t_b - t_a)
 
 
+def horizontal_speed_per_day(velocity: np.ndarray) -> np.ndarray:
+    """(N,) horizontal speed |(v_x, v_y)| in m/day of (N, 3) velocities in m/s."""
+    return np.linalg.norm(np.asarray(velocity)[:, :2], axis=1) * SECONDS_PER_DAY
+
+
 def kinetic_energy_drop(time: np.ndarray, ke: np.ndarray, t_switch: float) -> float:
     """Peak kinetic energy up to the sample at ``t_switch`` over the kinetic energy of that sample (1).
 

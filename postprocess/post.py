@@ -92,7 +92,7 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
     out["health"] = health
     v = surface_velocity(rd, window)
     if v is not None:
-        speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+        speed = mt.horizontal_speed_per_day(v["velocity"])
         out.update(surface_speed_median_m_per_day=float(np.median(speed)),
                    surface_speed_max_m_per_day=float(np.max(speed)), velocity_window=v["window"])
     # strict JSON: a quantity that does not exist (no open crevasse, no front) is null, never NaN
@@ -258,13 +258,18 @@ def _extent(positions: list[np.ndarray], pad: float):
     return ((allp[:, 0].min() - pad, allp[:, 0].max() + pad), (allp[:, 1].min() - pad, allp[:, 1].max() + pad))
 
 
+def _strain_top(crevasse_strains: np.ndarray, threshold: float) -> float:
+    """Top of the strain colour scale: the 98th percentile of the crevasse strains, at least 1.5 x threshold."""
+    return max(float(np.percentile(crevasse_strains, 98)) if len(crevasse_strains) else 0.0, threshold * 1.5)
+
+
 def crevasse_scale(rd: RunData, threshold: float) -> float:
-    """Upper end (98th percentile) of the crevasse strains of a run's last frame, at least 1.5 x threshold."""
+    """Top of the strain colour scale (:func:`_strain_top`) of a run's last frame."""
     last = rd.frame(-1)
     cfg = rd.config
     crev = mt.crevasse_bonds(last["position"], rd.pairs, last["bond_strain"], cfg.water.sea_level, threshold,
                              cfg.water.enabled)
-    return max(float(np.percentile(last["bond_strain"][crev], 98)) if len(crev) else 0.0, threshold * 1.5)
+    return _strain_top(last["bond_strain"][crev], threshold)
 
 
 def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, title=None, vmax=None,
@@ -295,7 +300,7 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
     mid = 0.5 * (pos[pairs[:, 0]] + pos[pairs[:, 1]])
     bb = np.flatnonzero(broken)
     bb_above = bb[mid[bb, 2] > sea] if water else bb
-    vmax = vmax if vmax is not None else crevasse_scale(rd, threshold)
+    vmax = vmax if vmax is not None else _strain_top(strain[crev], threshold)
     seg = np.stack([p2[pairs[crev, 0]], p2[pairs[crev, 1]]], axis=1) if len(crev) else np.zeros((0, 2, 2))
     lc = LineCollection(seg, array=strain[crev], cmap="plasma", linewidths=2.0, zorder=2)
     lc.set_clim(threshold, vmax)
@@ -342,14 +347,16 @@ def plot_crevasses(rd: RunData, path: Path, threshold: float = 0.01, ax=None, ti
 FLOW_LIKE_SPEED = 100.0
 
 
-def speed_scale(rd: RunData, window: float) -> tuple[float, float] | None:
-    """(lo, hi) of the horizontal surface speed (m/day) of a run: 2nd percentile to maximum; None without frames."""
-    v = surface_velocity(rd, window)
-    if v is None:
-        return None
-    speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
+def _speed_range(speed: np.ndarray) -> tuple[float, float]:
+    """(lo, hi) of a log speed scale (m/day): 2nd percentile to maximum, both above 1e-6 x the maximum."""
     hi = max(float(speed.max()), 1e-6)
     return max(float(np.percentile(speed, 2)), hi * 1e-6, 1e-6), hi
+
+
+def speed_scale(rd: RunData, window: float) -> tuple[float, float] | None:
+    """(lo, hi) of the horizontal surface speed (m/day) of a run (:func:`_speed_range`); None without frames."""
+    v = surface_velocity(rd, window)
+    return None if v is None else _speed_range(mt.horizontal_speed_per_day(v["velocity"]))
 
 
 def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=None, clim=None,
@@ -370,8 +377,8 @@ def plot_velocity(rd: RunData, path: Path, window: float = 1.0, ax=None, title=N
     else:
         from matplotlib.colors import LogNorm
 
-        speed = np.linalg.norm(v["velocity"][:, :2], axis=1) * mt.SECONDS_PER_DAY
-        lo, hi = clim if clim is not None else speed_scale(rd, window)
+        speed = mt.horizontal_speed_per_day(v["velocity"])
+        lo, hi = clim if clim is not None else _speed_range(speed)
         frame = PlanFrame(rd)
         p2 = frame(v["position"])
         sc = ax.scatter(p2[:, 0], p2[:, 1], c=np.clip(speed, lo, hi), s=14, cmap="viridis",
