@@ -187,3 +187,27 @@ def test_sweep_progress_line_counts_and_estimates(tmp_path, make_config):
     line = progress_line("s", pending, tmp_path, total=5, failed=1, elapsed=100.0)
     # 2 finished (1 of them failed) + 0.5 of a: 2.5 of 5 runs in 100 s -> 100 s left
     assert "1 done, 1 running, 1 failed, 2 waiting" in line and "ETA 1 min 40 s" in line
+
+
+def test_local_sweep_cluster_listens_on_loopback_only():
+    """The in-process cluster of ``hidem sweep`` opens no socket beyond 127.0.0.1 (Dask starts HTTP
+    servers even without a dashboard; left to itself it binds 0.0.0.0:8787), and runs a task."""
+    psutil = pytest.importorskip("psutil")
+    from distributed import Client
+
+    from yade_scripts.sweep import local_cluster
+
+    def listening():
+        return {(c.laddr.ip, c.laddr.port) for c in psutil.Process().net_connections(kind="inet")
+                if c.status == psutil.CONN_LISTEN}
+
+    before = listening()
+    cluster = local_cluster(2)
+    try:
+        with Client(cluster) as client:
+            assert client.submit(lambda x: x + 1, 1).result() == 2
+            opened = listening() - before
+    finally:
+        cluster.close()
+    assert opened, "expected Dask's HTTP servers to be listening"
+    assert all(ip in ("127.0.0.1", "::1") for ip, _ in opened), opened

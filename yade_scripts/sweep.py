@@ -24,8 +24,8 @@ With ``from``, one settled state is shared: the points may change only what a
 branch may change (fracture, run, output, damping, settle and drag keys). A
 failing run is recorded with its error and does not stop the others.
 
-Distribution: a Dask ``LocalCluster`` in this process (inproc transport, no
-network port, no dashboard) with ``--jobs`` concurrent runs, or any running scheduler via ``--scheduler``
+Distribution: a Dask ``LocalCluster`` in this process (inproc transport; its HTTP
+servers on 127.0.0.1 only, no dashboard) with ``--jobs`` concurrent runs, or any running scheduler via ``--scheduler``
 (e.g. started by dask-jobqueue on SLURM/PBS; the workers need the project and
 a shared file system). ``--yade-batch-table FILE`` writes the equivalent table
 for ``yade-batch FILE yade_scripts/batch.py`` instead.
@@ -368,6 +368,22 @@ def progress_line(name: str, pending: list[dict], out: Path, total: int, failed:
             f"{len(pending) - running} waiting; elapsed {format_duration(elapsed)}, ETA {format_duration(eta)}")
 
 
+def local_cluster(jobs: int):
+    """An in-process Dask cluster for ``jobs`` concurrent runs that listens on loopback only.
+
+    The scheduler and worker talk over ``inproc://`` (no socket). Dask still starts an HTTP
+    server on each of them (health and metrics routes; ``dashboard_address=None`` does not stop
+    it, it then binds ``0.0.0.0:8787``): both are bound to ``127.0.0.1`` on a free port and the
+    scheduler's dashboard is off. Each task only waits on its own ``hidem run`` process, so one
+    worker with ``jobs`` threads is enough.
+    """
+    from distributed import LocalCluster
+
+    return LocalCluster(n_workers=1, threads_per_worker=max(1, jobs), processes=False,
+                        dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
+                        scheduler_kwargs={"dashboard": False})
+
+
 def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None, batch_table: str | None = None,
               dry_run: bool = False) -> int:  # noqa: C901
     """Run a sweep file into ``out`` (see module docstring); returns 0 if every run completed, else 1."""
@@ -393,16 +409,14 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
     rows = {p["run_id"]: _row(p, dict(status=_status(out / p["run_id"])), out / p["run_id"]) for p in points}
     write_summary(out, list(rows.values()))
 
-    from distributed import Client, LocalCluster, wait
+    from distributed import Client, wait
     from distributed.utils import TimeoutError as DaskTimeout
 
     cluster = None
     if scheduler:
         client = Client(scheduler, timeout="30s")
     else:
-        # in-process cluster: inproc:// transport (no network port at all), no dashboard; each task only
-        # waits on its own `hidem run` process, so threads are enough
-        cluster = LocalCluster(n_workers=1, threads_per_worker=max(1, jobs), processes=False, dashboard_address=None)
+        cluster = local_cluster(jobs)
         client = Client(cluster)
     where = scheduler or f"a local Dask cluster ({max(1, jobs)} at once)"
     print(f"sweep {sweep['name']}: {len(points)} runs on {where}", file=sys.stderr)
