@@ -6,7 +6,7 @@ HIDEM  := $(VENV)/bin/hidem
 STAMP  := $(VENV)/.setup-stamp
 RUNS   ?= runs
 
-.PHONY: setup demo test test-fast validate bench perf study clean help
+.PHONY: setup demo test test-fast validate bench perf study study-seed clean help
 
 help:
 	@echo "make demo      run the demo terminus (configs/demo.toml) into $(RUNS)/demo and post-process it"
@@ -15,6 +15,7 @@ help:
 	@echo "make bench     benchmarks (packing, per-step cost) -> benchmarks/results/"
 	@echo "make perf      speed-accuracy charts -> docs/performance.md"
 	@echo "make study     the Bowdoin study runs -> docs/study.md"
+	@echo "make study-seed  the seed's sizes (HiDEM Scale 6-4 m, ~6 core-hours) -> docs/study.md"
 	@echo "make setup     install Debian packages, .venv and the project (done by the targets above)"
 
 setup: $(STAMP)
@@ -47,6 +48,9 @@ perf: bench
 
 study: setup
 	$(PY) -m yade_scripts.study --runs $(RUNS)/study --doc docs/study.md
+
+study-seed: setup
+	$(PY) -m yade_scripts.study --part seed --runs $(RUNS)/seed --doc docs/study.md
 
 clean:
 	rm -rf $(RUNS) .pytest_cache

@@ -173,4 +173,60 @@ def within_noise(a: Ensemble, b: Ensemble, k: float = 2.0) -> bool:
     return abs(a.mean - b.mean) <= k * se
 
 
-__all__ = ["RunRecord", "errors", "windowed", "Ensemble", "ensemble", "within_noise", "WINDOW"]
+@dataclass
+class PowerLaw:
+    """A fit y = a x^b in log-log space (see :func:`power_law_fit`)."""
+
+    exponent: float        # b
+    prefactor: float       # a (units of y at x = 1)
+    se_residual: float     # standard error of b from the residuals (NaN for fewer than 3 points)
+    se_noise: float        # standard error of b from a known relative noise of y (NaN when not given)
+    n: int
+
+    @property
+    def se(self) -> float:
+        """The larger of the two standard errors that exist (NaN if neither does)."""
+        v = [e for e in (self.se_residual, self.se_noise) if np.isfinite(e)]
+        return max(v) if v else np.nan
+
+    def __call__(self, x):
+        return self.prefactor * np.asarray(x, dtype=float) ** self.exponent
+
+    def sigmas_from(self, exponent: float) -> float:
+        """How many standard errors ``exponent`` lies from the fitted one (NaN without an s.e.)."""
+        return abs(exponent - self.exponent) / self.se if np.isfinite(self.se) and self.se > 0 else np.nan
+
+
+def power_law_fit(x, y, rel_noise: float | None = None) -> PowerLaw:
+    """Least-squares fit of log y = log a + b log x over the points with x > 0 and y > 0.
+
+    Standard errors of the exponent b (ordinary least squares, Sxx = sum (log x - mean)^2):
+
+    * from the residuals, se = sqrt(sum r^2 / (n - 2) / Sxx), needs n >= 3;
+    * from a known relative noise s of every y (e.g. an ensemble's sd / mean), se = s / sqrt(Sxx)
+      (for small s the noise of log y is s).
+
+    Parameters
+    ----------
+    x, y : array_like
+        Positive abscissae (e.g. particle sizes, m) and values (e.g. broken bonds, %).
+    rel_noise : float, optional
+        Relative standard deviation of each y.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
+    lx, ly = np.log(x[ok]), np.log(y[ok])
+    n = int(ok.sum())
+    if n < 2 or np.ptp(lx) == 0:
+        raise ValueError(f"power_law_fit: needs two points with distinct positive x and positive y, got {n}")
+    sxx = float(np.sum((lx - lx.mean()) ** 2))
+    b = float(np.sum((lx - lx.mean()) * (ly - ly.mean())) / sxx)
+    a = float(np.exp(ly.mean() - b * lx.mean()))
+    resid = ly - (np.log(a) + b * lx)
+    se_r = float(np.sqrt(np.sum(resid ** 2) / (n - 2) / sxx)) if n >= 3 else np.nan
+    se_n = float(rel_noise / np.sqrt(sxx)) if rel_noise is not None and np.isfinite(rel_noise) else np.nan
+    return PowerLaw(b, a, se_r, se_n, n)
+
+
+__all__ = ["RunRecord", "errors", "windowed", "Ensemble", "ensemble", "within_noise", "WINDOW", "PowerLaw", "power_law_fit"]

@@ -80,3 +80,37 @@ def crevasse_overlap(a: np.ndarray, b: np.ndarray, n_bonds: int) -> float:
     mb[b] = True
     union = np.sum(ma | mb)
     return 1.0 if union == 0 else float(np.sum(ma & mb) / union)
+
+
+def broken_by_distance(position0: np.ndarray, pairs: np.ndarray, broken: np.ndarray, front_x: float,
+                       width: float, bin_width: float, max_distance: float) -> tuple[np.ndarray, np.ndarray]:
+    """Broken bonds per metre of front in bins of along-flow distance from the front.
+
+    A bond's distance is ``front_x - x_mid`` of its initial midpoint (m); bins [k w, (k+1) w) up to
+    ``max_distance``. Dividing by the strip's along-front width makes strips of different widths
+    comparable (a strip with symmetry sides is a section of a wider front).
+
+    Returns
+    -------
+    centres : (K,) float, m from the front
+    density : (K,) float, broken bonds per metre of front per bin
+    """
+    if width <= 0 or bin_width <= 0 or max_distance <= 0:
+        raise ValueError("broken_by_distance: width, bin_width and max_distance must be > 0")
+    edges = np.arange(0.0, max_distance + 0.5 * bin_width, bin_width)
+    xm = 0.5 * (position0[pairs[:, 0], 0] + position0[pairs[:, 1], 0])
+    dist = front_x - xm[np.asarray(broken, dtype=bool)]
+    counts, _ = np.histogram(dist, bins=edges)
+    return 0.5 * (edges[:-1] + edges[1:]), counts / width
+
+
+def share_broken_near_front(position0: np.ndarray, pairs: np.ndarray, broken: np.ndarray, front_x: float,
+                            distance: float) -> float:
+    """Broken bonds among the bonds whose initial midpoint lies within ``distance`` (m) of the front (%).
+
+    Unlike the share of all bonds, this does not fall when the domain is made longer upstream of
+    where the ice breaks. NaN when no bond lies that close.
+    """
+    xm = 0.5 * (position0[pairs[:, 0], 0] + position0[pairs[:, 1], 0])
+    near = (front_x - xm) <= distance
+    return 100.0 * float(np.asarray(broken, bool)[near].mean()) if near.any() else float("nan")

@@ -62,3 +62,59 @@ def test_ensemble_statistics_and_the_noise_test():
     assert e.sem == pytest.approx(1 / np.sqrt(3))
     assert within_noise(Ensemble(np.array([2.5])), e) and not within_noise(Ensemble(np.array([6.0])), e)
     assert not within_noise(Ensemble(np.array([2.0])), Ensemble(np.array([2.0])))   # no spread known: no verdict
+
+
+def test_power_law_fit_recovers_an_exact_law_and_its_standard_errors():
+    """y = 3 x^-1.44 exactly: b = -1.44, a = 3, residual s.e. 0; a known 10 % noise gives s.e. 0.1 / sqrt(Sxx)."""
+    from postprocess.compare_runs import power_law_fit
+
+    x = np.array([6.0, 5.0, 4.0])
+    fit = power_law_fit(x, 3.0 * x ** -1.44, rel_noise=0.1)
+    assert fit.exponent == pytest.approx(-1.44, abs=1e-12)
+    assert fit.prefactor == pytest.approx(3.0, rel=1e-12)
+    assert fit.se_residual == pytest.approx(0.0, abs=1e-12)
+    sxx = np.sum((np.log(x) - np.log(x).mean()) ** 2)
+    assert fit.se_noise == pytest.approx(0.1 / np.sqrt(sxx))
+    assert fit.se == fit.se_noise
+    assert fit.sigmas_from(0.0) == pytest.approx(1.44 / fit.se_noise)
+    assert fit(2.0) == pytest.approx(3.0 * 2.0 ** -1.44)
+
+
+def test_power_law_fit_residual_error_matches_the_textbook_formula_and_drops_bad_points():
+    """Scattered points: the exponent and its s.e. equal the OLS slope formulas; y = 0 points are left out."""
+    from postprocess.compare_runs import power_law_fit
+
+    x = np.array([8.0, 6.0, 5.0, 4.0, 3.0])
+    y = np.array([1.0, 1.3, 1.1, 1.6, 0.0])
+    fit = power_law_fit(x, y)
+    lx, ly = np.log(x[:4]), np.log(y[:4])
+    slope, icpt = np.polyfit(lx, ly, 1)
+    r = ly - (slope * lx + icpt)
+    assert fit.n == 4 and fit.exponent == pytest.approx(slope)
+    assert fit.se_residual == pytest.approx(np.sqrt(np.sum(r ** 2) / 2 / np.sum((lx - lx.mean()) ** 2)))
+    assert np.isnan(fit.se_noise)
+    two = power_law_fit([6.0, 4.0], [1.0, 2.0])
+    assert np.isnan(two.se_residual) and np.isnan(two.se)
+    assert two.exponent == pytest.approx(np.log(2) / np.log(4 / 6))
+    with pytest.raises(ValueError, match="two points"):
+        power_law_fit([4.0, 4.0], [1.0, 2.0])
+
+
+def test_broken_bonds_by_distance_from_the_front_per_metre_of_front():
+    """Bonds along x with midpoints 5, 15, ..., 95 m from a front at x = 100; the broken ones counted per bin
+    and divided by the width; the near-front share counts only bonds within the distance."""
+    from postprocess.metrics import broken_by_distance, share_broken_near_front
+
+    x = np.arange(0.0, 101.0, 10.0)
+    pos = np.c_[x, np.zeros_like(x), np.zeros_like(x)]
+    pairs = np.c_[np.arange(10), np.arange(1, 11)]          # midpoints at 5 ... 95 m, i.e. 95 ... 5 m from the front
+    broken = np.zeros(10, bool)
+    broken[[9, 8, 0]] = True                                # 5, 15 and 95 m from the front
+    c, dens = broken_by_distance(pos, pairs, broken, 100.0, width=2.0, bin_width=20.0, max_distance=100.0)
+    assert np.allclose(c, [10, 30, 50, 70, 90])
+    assert np.allclose(dens, [1.0, 0.0, 0.0, 0.0, 0.5])    # 2 bonds / 2 m, then 1 bond / 2 m
+    assert share_broken_near_front(pos, pairs, broken, 100.0, 20.0) == pytest.approx(100.0)
+    assert share_broken_near_front(pos, pairs, broken, 100.0, 40.0) == pytest.approx(50.0)
+    assert np.isnan(share_broken_near_front(pos, pairs, broken, 100.0, 1.0))
+    with pytest.raises(ValueError):
+        broken_by_distance(pos, pairs, broken, 100.0, width=0.0, bin_width=20.0, max_distance=100.0)

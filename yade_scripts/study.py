@@ -8,11 +8,17 @@ Experiments (sweep files under configs/sweeps/):
 * ``smoothing``: grooved surface against its 51 x 51 median-filtered version (Fig. S4);
 * ``undercuts``: no undercut, a front-wide undercut, two plume undercuts, both.
 
+The seed's own sizes (HiDEM's Scale 6, 5, 4 m on a reduced strip: size trend with
+both breakage rules, domain check, lattice, settling and undercuts) are the part
+``seed`` (yade_scripts/study_seed.py, sweeps ``seed_sizes``, ``seed_noise``,
+``seed_undercuts``); they take about 6 hours of one core.
+
 Each sweep runs through ``hidem sweep`` (resumable: completed runs are reused),
 every run is post-processed (``hidem post``), the runs of each experiment are
-compared side by side, and the report collects the figures and numbers.
+compared side by side, and the report collects the figures and numbers. Each part
+rewrites only its own sections of docs/study.md: the other part's sections stay.
 
-    .venv/bin/python -m yade_scripts.study [--runs runs/study] [--doc docs/study.md] [--jobs 1] [--report-only]
+    .venv/bin/python -m yade_scripts.study [--part coarse|seed] [--runs DIR] [--doc docs/study.md] [--jobs 1] [--report-only]
 """
 from __future__ import annotations
 
@@ -24,6 +30,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
+
+from . import study_seed
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = ("particle_size", "smoothing", "undercuts")
@@ -270,12 +278,10 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
         good = [(d, b) for d, b in pts if b > 0]
         seed_exp = math.log(SEED_BROKEN[1.75] / SEED_BROKEN[4.0]) / math.log(1.75 / 4.0)
         if len(good) >= 2:
-            ds, bs = np.log([g[0] for g in good]), np.log([g[1] for g in good])
-            if len(good) >= 4:
-                coef, cov = np.polyfit(ds, bs, 1, cov=True)
-                exp, se = float(coef[0]), float(math.sqrt(cov[0, 0]))
-            else:
-                exp, se = float(np.polyfit(ds, bs, 1)[0]), math.nan
+            from postprocess.compare_runs import power_law_fit
+
+            fit = power_law_fit([g[0] for g in good], [g[1] for g in good])
+            exp, se = fit.exponent, fit.se_residual
             significant = math.isfinite(se) and abs(exp) > 2 * se
             trend = "rises" if exp < 0 else "falls"
             L += [f"**Trend.** A power-law fit over the sizes gives broken % ~ d^({exp:.2f} +- {_fmt(se)}) "
@@ -346,17 +352,32 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
               "core on this machine (measured with its own test case); YADE's cohesive step is of the same order "
               "(docs/performance.md), and its OpenMP parallelism stays within one node.", ""]
     L += comparison_section(data)
-    doc.write_text("\n".join(L) + "\n")
+    text = "\n".join(L) + "\n"
+    old = doc.read_text() if doc.exists() else ""
+    if study_seed.MARK_BEGIN in old and study_seed.MARK_END in old:   # keep the seed-size part's block
+        a, b = old.index(study_seed.MARK_BEGIN), old.index(study_seed.MARK_END) + len(study_seed.MARK_END)
+        text = study_seed.replace_block(text, old[a:b])
+    doc.write_text(text)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", default=str(ROOT / "runs" / "study"))
+    ap.add_argument("--part", choices=("coarse", "seed"), default="coarse",
+                    help="coarse: 8-14 m particles on the demo strips; seed: HiDEM's Scale 6-4 m (about 6 h)")
+    ap.add_argument("--runs", default=None, help="runs folder (default runs/study or runs/seed)")
     ap.add_argument("--doc", default=str(ROOT / "docs" / "study.md"))
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args(argv)
-    runs, doc = Path(a.runs), Path(a.doc)
+    doc = Path(a.doc)
+    if a.part == "seed":
+        runs = Path(a.runs or ROOT / "runs" / "seed")
+        if not a.report_only:
+            study_seed.run_experiments(runs, a.jobs)
+        study_seed.write(doc, runs)
+        print(f"wrote {doc}", file=sys.stderr)
+        return 0
+    runs = Path(a.runs or ROOT / "runs" / "study")
     if not a.report_only:
         run_experiments(runs, a.jobs)
     data = post_all(runs, doc.parent / "study")

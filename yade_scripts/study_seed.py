@@ -1,0 +1,451 @@
+"""The seed's particle sizes (HiDEM's Scale 6, 5, 4 m): size trend, domain check, lattice, settling, undercuts.
+
+Part of ``make study`` (``python -m yade_scripts.study --part seed``). Sweeps (configs/sweeps/):
+
+* ``seed_sizes``: the reduced strip (configs/study/seed_strip.toml, 200 m x 30 m with symmetry sides,
+  the demo's waterline notch) at Scale 6, 5 and 4 m with the breakage rule as the seed writes it and
+  as HiDEM v2.1.1 codes it, and Scale 6 m on a strip twice as long and twice as wide (the domain check);
+* ``seed_noise``: two more Scale 6 m runs whose step differs by 0.1 % (the noise floor);
+* ``seed_undercuts``: at Scale 4 m, no undercut, a front-wide submarine undercut and a plume undercut
+  (without the notch), then FCC and physical settling with the notch.
+
+The report section is written from the run folders only (their summaries, configurations and
+results); this module adds the numbers a size and domain comparison needs: broken bonds per metre of
+front and the broken share within the reduced strip's free length of the front (the share of all bonds
+falls when the domain is made longer upstream of where it breaks), the furthest broken bond, profiles of
+broken bonds against distance from the front, and a power-law fit of broken bonds against size.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+SWEEPS = ("seed_sizes", "seed_noise", "seed_undercuts")
+SEED_BROKEN = {4.0: 0.7, 1.75: 2.3}   # % broken bonds at HiDEM Scale 4 m and 1.75 m, seed section 2.1 (Fig. S2)
+EPS_C = 3.0e-4                        # the seed's critical strain (Table S1), for strain ratios
+NEAR = 170.0                          # m, the reduced strip's free length (200 m - the 30 m upstream wall)
+MARK_BEGIN, MARK_END = "<!-- BEGIN seed-sizes (generated) -->", "<!-- END seed-sizes -->"
+
+
+def run_experiments(runs: Path, jobs: int) -> None:
+    from .sweep import run_sweep
+
+    for name in SWEEPS:
+        print(f"[study] {name}", file=sys.stderr)
+        run_sweep(ROOT / "configs" / "sweeps" / f"{name}.toml", runs / name, jobs=jobs)
+
+
+# --------------------------------------------------------------------------
+# what each run says
+# --------------------------------------------------------------------------
+
+def describe(run_dir: Path) -> dict | None:
+    """Summary (postprocess.post.summarize), configuration facts and front-relative numbers of a completed
+    run, or None when it is not completed. Post-processes the run (no VTK) when it has no summary yet."""
+    from postprocess import metrics as mt
+    from postprocess.post import post_run
+    from postprocess.runfolder import RunFolder
+
+    folder = RunFolder(run_dir)
+    if not (folder.path / "manifest.json").is_file() or not folder.completed:
+        return None
+    if folder.summary is None:
+        post_run(folder.path, vtk=False, gis=False)
+    s = dict(folder.reload().summary)
+    cfg = folder.config
+    with folder.data() as rd:
+        pairs, x0 = rd.pairs, rd.position0
+        broken = np.asarray(rd.frame(-1)["bond_broken"], bool)
+        front = float(rd.attrs.get("front_x", np.nan))
+        series = rd.series()
+    width = cfg.scene.width
+    xm = 0.5 * (x0[pairs[:, 0], 0] + x0[pairs[:, 1], 0])
+    t_f = cfg.fracture.after_time
+    ke_t, ke = series["time"], series["kinetic_energy"]
+    s.update(
+        dir=folder.path, id=folder.path.name, scale=s["hidem_scale"], d=s["particle_diameter"],
+        rule=cfg.fracture.rule, lattice=cfg.particles.lattice, settle=cfg.settle.mode, step=cfg.run.dt_safety,
+        length=cfg.scene.length, width=width, front_x=front,
+        undercut=_undercut_name(cfg),
+        broken_per_100m_front=100.0 * s["broken_bonds"] / width,
+        broken_near_front=mt.share_broken_near_front(x0, pairs, broken, front, NEAR),
+        furthest_broken=float(front - xm[broken].min()) if broken.any() else None,
+        median_broken_distance=float(np.median(front - xm[broken])) if broken.any() else None,
+        ke_at_fracture=float(np.interp(t_f, ke_t, ke)),
+        us_per_particle_step=1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1),
+        profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 300.0)),
+    )
+    return s
+
+
+def _undercut_name(cfg) -> str:
+    u = cfg.undercut
+    parts = []
+    if u.front_depth > 0 and u.front_base > 0:
+        parts.append(f"waterline notch {u.front_depth:g} m x {u.front_height:g} m")
+    elif u.front_depth > 0:
+        parts.append(f"front-wide undercut {u.front_depth:g} m x {u.front_height:g} m")
+    if u.plume_y:
+        parts.append(f"plume {u.plume_width:g} m wide, {u.plume_depth:g} m x {u.plume_height:g} m at y = "
+                     + ", ".join(f"{y:g}" for y in u.plume_y) + " m")
+    return " + ".join(parts) or "no undercut"
+
+
+def collect(runs: Path) -> dict:
+    """Every completed run of the seed sweeps, by sweep name (runs not finished are counted, not read)."""
+    out = {}
+    for name in SWEEPS:
+        d = runs / name
+        dirs = sorted(p for p in d.iterdir() if p.is_dir() and (p / "config.resolved.toml").exists()) \
+            if d.is_dir() else []
+        done = [x for x in (describe(p) for p in dirs) if x is not None]
+        out[name] = dict(runs=done, pending=len(dirs) - len(done))
+    return out
+
+
+def label(s: dict) -> str:
+    rule = {"seed": "seed rule", "hidem_v2": "HiDEM v2.1.1 rule"}.get(s["rule"], s["rule"])
+    extra = []
+    if s["lattice"] != "hcp":
+        extra.append(s["lattice"].upper())
+    if s["settle"] != "fast":
+        extra.append(f"{s['settle']} settling")
+    if s.get("step", 0.5) != 0.5:
+        extra.append(f"step {s['step']:g} x critical")
+    if s["length"] != 200.0 or s["width"] != 30.0:
+        extra.append(f"{s['length']:g} m x {s['width']:g} m")
+    return f"Scale {s['scale']:g} m, {rule}" + (", " + ", ".join(extra) if extra else "")
+
+
+# --------------------------------------------------------------------------
+# groups
+# --------------------------------------------------------------------------
+
+def _is_base(s: dict) -> bool:
+    return (s["length"], s["width"], s["lattice"], s["settle"]) == (200.0, 30.0, "hcp", "fast") \
+        and s["undercut"].startswith("waterline notch")
+
+
+def size_series(data: dict, rule: str) -> list[dict]:
+    """The reduced-strip runs of one rule (HCP, fast settling, the notch), coarsest first, at step 0.5 x."""
+    rows = [s for s in data.get("seed_sizes", {}).get("runs", []) if s["rule"] == rule and _is_base(s)]
+    return sorted(rows, key=lambda s: -s["scale"])
+
+
+def noise_members(data: dict) -> list[dict]:
+    base = [s for s in size_series(data, "seed") if s["scale"] == 6.0]
+    return base + [s for s in data.get("seed_noise", {}).get("runs", []) if _is_base(s)]
+
+
+def noise(data: dict):
+    """(mean %, relative sd) of the Scale 6 m ensemble, or (nan, nan) with fewer than 2 members."""
+    v = np.array([s["broken_percent"] for s in noise_members(data)])
+    if len(v) < 2 or v.mean() <= 0:
+        return (float(v.mean()) if len(v) else math.nan), math.nan
+    return float(v.mean()), float(v.std(ddof=1) / v.mean())
+
+
+def doubled(data: dict) -> dict | None:
+    for s in data.get("seed_sizes", {}).get("runs", []):
+        if s["length"] == 400.0 and s["width"] == 60.0:
+            return s
+    return None
+
+
+# --------------------------------------------------------------------------
+# figures
+# --------------------------------------------------------------------------
+
+def plot_trend(data: dict, fits: dict, rel: float, path: Path) -> None:
+    """Broken bonds (%) against HiDEM's Scale on log-log axes: both rules, their fits, the seed's end points."""
+    from postprocess.post import _plt
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    for rule, colour, name in (("seed", "C0", "seed rule"), ("hidem_v2", "C3", "HiDEM v2.1.1 rule")):
+        pts = size_series(data, rule)
+        if not pts:
+            continue
+        x = np.array([s["scale"] for s in pts])
+        y = np.array([s["broken_percent"] for s in pts])
+        err = y * rel if math.isfinite(rel) else None
+        ax.errorbar(x, y, yerr=err, fmt="o", color=colour, capsize=3, label=f"{name} (this model)")
+        f = fits.get(rule)
+        if f is not None:
+            xx = np.linspace(min(x.min(), 1.75), max(x.max(), 6.0), 50)
+            ax.plot(xx, f(xx), "-", color=colour, lw=1,
+                    label=f"fit: Scale^({f.exponent:.2f} +- {f.se:.2f})" if math.isfinite(f.se)
+                    else f"fit: Scale^({f.exponent:.2f})")
+    if rel and math.isfinite(rel):
+        ax.text(0.02, 0.02, f"bars: noise floor, {100 * rel:.0f} % (1 s.d.)", transform=ax.transAxes, fontsize=8)
+    sx = np.array(sorted(SEED_BROKEN))
+    ax.plot(sx, [SEED_BROKEN[v] for v in sx], "k--", marker="s", label="seed (Fig. S2): 0.7 % at 4 m, 2.3 % at 1.75 m")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks([1.75, 2, 3, 4, 5, 6])
+    ax.set_xticklabels(["1.75", "2", "3", "4", "5", "6"])
+    ax.minorticks_off()
+    ax.set_xlabel("HiDEM Scale (m)")
+    ax.set_ylabel("broken bonds at 15 s (%)")
+    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_profiles(rows: list[dict], labels: list[str], path: Path, title: str) -> None:
+    """Broken bonds per metre of front against distance from the front, one line per run."""
+    from postprocess.post import _plt
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 3.8), constrained_layout=True)
+    for k, (s, lab) in enumerate(zip(rows, labels)):
+        c, dens = s["profile"]
+        ax.step(c, dens, where="mid", color=f"C{k}", label=lab)
+    ax.axvline(100.0, color="0.5", ls=":", lw=1)
+    ax.text(101.0, ax.get_ylim()[1] * 0.95, "100 m", color="0.4", fontsize=8, va="top")
+    ax.set_xlabel("distance from the front (m), initial bond midpoint")
+    ax.set_ylabel("broken bonds per m of front\n(10 m bins)")
+    ax.set_xlim(0, max(float(s["profile"][0][-1]) + 5.0 for s in rows))
+    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False, title=title,
+              title_fontsize=9)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _compare(rows: list[dict], out: Path, doc_dir: Path, stem: str) -> list[str]:
+    """Side-by-side crevasse and velocity maps on one colour scale and the KE curves (postprocess.post.compare_runs)."""
+    from postprocess.post import compare_runs
+
+    if len(rows) < 2:
+        return []
+    cmp = compare_runs([s["dir"] for s in rows], out / f"compare_{stem}", labels=[label(s) for s in rows])
+    figs = []
+    for fig in ("energy_compare.png", "crevasse_compare.png"):
+        name = f"seed_{stem}_{fig}"
+        shutil.copy(cmp / fig, doc_dir / name)
+        figs.append(name)
+    return figs
+
+
+# --------------------------------------------------------------------------
+# the report section
+# --------------------------------------------------------------------------
+
+def _f(v, nd=2, unit=""):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{nd}f}{unit}"
+
+
+def _row(s: dict) -> str:
+    return (f"| {s['scale']:g} | {s['d']:.2f} | {label(s).split(', ', 1)[1] if ', ' in label(s) else ''} | "
+            f"{s['n_particles']} | {s['n_bonds']} | {s['broken_bonds']} | {s['broken_percent']:.3f} | "
+            f"{_f(s['broken_per_100m_front'], 0)} | {_f(s['broken_near_front'], 3)} | {s['crevasse_bonds']} | "
+            f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
+
+
+TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) | broken per 100 m of front "
+              f"| broken within {NEAR:.0f} m of the front (%) | crevasse bonds (strain > 0.01) | furthest crevasse "
+              "from the front (m) | furthest broken bond from the front (m) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+
+def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
+    """The markdown of the seed-size section (figures copied to doc_dir)."""
+    from postprocess.compare_runs import power_law_fit
+
+    doc_dir.mkdir(parents=True, exist_ok=True)
+    rel = doc_dir.name
+    n_done = sum(len(v["runs"]) for v in data.values())
+    n_pending = sum(v["pending"] for v in data.values())
+    L = [MARK_BEGIN, "## The seed's particle sizes: HiDEM's Scale 6, 5 and 4 m", "",
+         "Sizes in the seed's convention, HiDEM's Scale s (one particle per s^3; sphere diameter d = 2^(1/6) s = "
+         "1.1225 s), on a reduced strip of the demo terminus (`configs/study/seed_strip.toml`): the 200 m of ice "
+         "behind the front (the demo's upstream 200 m cropped), 30 m along the front with symmetry (slip) sides, "
+         "a frictionless wall holding the upstream 30 m along the flow, 250 m thick at the front, grounded near "
+         "flotation in 225 m of water, the demo's waterline notch (30 m deep, 15 m high). The seed's protocol with "
+         "the shipped defaults: settle 10 s (fast mode), fracture 5 s, eps_c = 3e-4, rho = 930 kg/m^3, rho_w = "
+         "1030 kg/m^3, friction scale 1e-5, HCP lattice, porosity 0, step 0.5 x critical in the fracture phase.",
+         ""]
+    if n_pending:
+        L += [f"**{n_pending} of {n_done + n_pending} runs of this section had not finished when it was "
+              "written**; the tables show the completed ones.", ""]
+    mean6, noise_rel = noise(data)
+    members = noise_members(data)
+    # ------------------------------------------------------------ the size trend
+    seed_exp = math.log(SEED_BROKEN[1.75] / SEED_BROKEN[4.0]) / math.log(1.75 / 4.0)
+    fits = {}
+    for rule in ("seed", "hidem_v2"):
+        pts = size_series(data, rule)
+        if len(pts) >= 2:
+            fits[rule] = power_law_fit([s["scale"] for s in pts], [s["broken_percent"] for s in pts],
+                                       rel_noise=noise_rel if math.isfinite(noise_rel) else None)
+    sizes = size_series(data, "seed") + size_series(data, "hidem_v2")
+    if sizes:
+        L += ["### Broken bonds against particle size", "", *TABLE_HEAD, *[_row(s) for s in sizes], ""]
+        if fits:
+            plot_trend(data, fits, noise_rel, doc_dir / "seed_size_trend.png")
+            L += [f"![size trend]({rel}/seed_size_trend.png)", ""]
+        vals = ", ".join(f"{s['broken_percent']:.3f}" for s in members)
+        L += [f"Noise floor: {len(members)} runs at Scale 6 m whose fracture-phase step differs by 0.1 % "
+              f"(`configs/sweeps/seed_noise.toml`) break {vals} % "
+              f"of the bonds: mean {_f(mean6, 3)} %, relative s.d. {_f(100 * noise_rel, 0)} %. Every fit below "
+              "uses the larger of the residual standard error and this noise (a 1 s.d. relative noise s of each "
+              "point gives se(b) = s / sqrt(sum (ln s_i - mean)^2)).", ""]
+        for rule, f in fits.items():
+            name = "seed rule (eps + 0.05 rad^-1 |dtheta| >= eps_c)" if rule == "seed" else \
+                "HiDEM v2.1.1 rule (eps + (0.05 m / L) max|dtheta_k| >= eps_c)"
+            sig = f.sigmas_from(seed_exp)
+            L.append(f"* **{name}**: broken % ~ Scale^({f.exponent:.2f} +- {_f(f.se)}) over {f.n} sizes "
+                     f"(1 s.e.); the seed's end points give Scale^{seed_exp:.2f}"
+                     + (f", {sig:.1f} s.e. away." if math.isfinite(sig) else "."))
+        at4 = [s for s in size_series(data, "seed") if s["scale"] == 4.0]
+        if at4:
+            s4 = at4[0]
+            L += ["", f"At Scale 4 m the seed reports 0.7 % of its bonds broken on the whole Bowdoin front; here "
+                      f"{s4['broken_percent']:.2f} % of the strip's bonds, {_f(s4['broken_near_front'], 2)} % of those "
+                      f"within {NEAR:.0f} m of the front. A share of all bonds depends on how much unbroken ice the "
+                      "domain holds upstream (the seed's domain reaches kilometres upstream of the front), so only "
+                      "its trend with size, not its value, is comparable."]
+        L.append("")
+        figs = _compare(size_series(data, "seed"), runs, doc_dir, "sizes")
+        L += [f"![{f}]({rel}/{f})\n" for f in figs]
+    # ------------------------------------------------------------ the domain check
+    big = doubled(data)
+    small = [s for s in size_series(data, "seed") if s["scale"] == 6.0]
+    if big is not None and small:
+        s0 = small[0]
+        L += ["### Domain check at Scale 6 m", "",
+              "The reduced strip (200 m x 30 m) against one twice as long and twice as wide (400 m x 60 m, the "
+              "demo's strip; same front, same notch, same physics).", "", *TABLE_HEAD, _row(s0), _row(big), ""]
+        plot_profiles([s0, big], [label(s0), label(big)], doc_dir / "seed_domain_profile.png",
+                      "where the bonds break")
+        L += [f"![domain profile]({rel}/seed_domain_profile.png)", ""]
+        per = big["broken_per_100m_front"] / s0["broken_per_100m_front"] if s0["broken_per_100m_front"] else math.nan
+        near = big["broken_near_front"] / s0["broken_near_front"] if s0["broken_near_front"] else math.nan
+        lim = 2 * noise_rel if math.isfinite(noise_rel) else math.nan
+        verdict = ("within twice the noise floor" if math.isfinite(lim) and abs(per - 1) <= lim and abs(near - 1) <= lim
+                   else "by more than twice the noise floor" if math.isfinite(lim) else "(no noise floor measured)")
+        L += [f"Doubling the domain changes the broken bonds per metre of front by x{per:.2f} and the broken share "
+              f"within {NEAR:.0f} m of the front by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 0)} % 1 s.d.). "
+              f"Furthest broken bond {_f(s0['furthest_broken'], 0)} m against {_f(big['furthest_broken'], 0)} m from "
+              f"the front; median distance of the broken bonds {_f(s0['median_broken_distance'], 0)} m against "
+              f"{_f(big['median_broken_distance'], 0)} m. The share of all bonds falls from "
+              f"{s0['broken_percent']:.3f} % to {big['broken_percent']:.3f} % because the doubled strip adds unbroken "
+              "ice upstream.", ""]
+    # ------------------------------------------------------------ lattice and settling at 4 m
+    und = data.get("seed_undercuts", {}).get("runs", [])
+    s4 = [s for s in size_series(data, "seed") if s["scale"] == 4.0]
+    variants = [s for s in und if s["undercut"].startswith("waterline notch")]
+    if s4 and variants:
+        rows = s4 + sorted(variants, key=lambda s: (s["lattice"], s["settle"]))
+        L += ["### Lattice and settling at Scale 4 m", "",
+              "The size trend's Scale 4 m run (HCP, fast settling) against HiDEM's FCC lattice and against "
+              "physical settling (the run's own step and viscous damping from t = 0, as HiDEM; its settle-ratio "
+              "guard was off so that the energy left at 10 s is reported).", "",
+              "| run | particles | bonds | broken (%) | crevasse bonds | KE at 10 s (J) | KE peak / KE at 10 s | steps | wall time (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for s in rows:
+            L.append(f"| {label(s)} | {s['n_particles']} | {s['n_bonds']} | {s['broken_percent']:.3f} | "
+                     f"{s['crevasse_bonds']} | {s['ke_at_fracture']:.3g} | "
+                     f"{_g(s['kinetic_energy_drop_by_fracture'])} | "
+                     f"{s['n_steps']} | {s['wall_time_s']:.0f} |")
+        L.append("")
+        figs = _compare(rows, runs, doc_dir, "variants4")
+        L += [f"![{f}]({rel}/{f})\n" for f in figs]
+    # ------------------------------------------------------------ undercuts at 4 m
+    scen = [s for s in und if not s["undercut"].startswith("waterline notch")]
+    if scen:
+        order = {"no undercut": 0}
+        scen = sorted(scen, key=lambda s: (order.get(s["undercut"], 1), s["undercut"]))
+        rows = scen + s4
+        L += ["### Melt undercutting at Scale 4 m", "",
+              "The reduced strip without its notch: no undercut; a front-wide submarine undercut at the bed "
+              "(wedge 40 m deep at the bed, 60 m high); a plume undercut (wedge 80 m deep at the bed, 120 m high, "
+              "30 m wide) centred on the side y = 0: with the symmetry sides, a row of plumes 30 m wide every 60 m "
+              "along the front (half of the strip's front is undercut; a strip wide enough for two separate "
+              "plumes, 120 m, would cost four times as much, about 2 h per run here). The size trend's Scale 4 m "
+              "run with the waterline notch is the last row.", "",
+              "| scenario | particles | broken (%) | broken per 100 m of front | crevasse bonds | largest strain above sea level (eps_c) | furthest crevasse from the front (m) | furthest broken bond from the front (m) |",
+              "|---|---|---|---|---|---|---|---|"]
+        for s in rows:
+            L.append(f"| {s['undercut']} | {s['n_particles']} | {s['broken_percent']:.3f} | "
+                     f"{_f(s['broken_per_100m_front'], 0)} | {s['crevasse_bonds']} | "
+                     f"{s['max_strain_above_sea_level'] / EPS_C:.2f} | "
+                     f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
+        L.append("")
+        plot_profiles(rows, [s["undercut"] for s in rows], doc_dir / "seed_undercut_profile.png",
+                      "Scale 4 m: where the bonds break")
+        L += [f"![undercut profile]({rel}/seed_undercut_profile.png)", ""]
+        figs = _compare(rows, runs, doc_dir, "undercuts")
+        L += [f"![{f}]({rel}/{f})\n" for f in figs]
+        L += undercut_verdict(rows, noise_rel)
+    # ------------------------------------------------------------ cost
+    every = [s for v in data.values() for s in v["runs"]]
+    if every:
+        L += ["### Cost of every run", "",
+              "Wall time of the time stepping (set-up excluded), one thread per run; the runs shared the 2-core "
+              "machine with one or two others (three processes on two cores for part of the time), so the cost "
+              "per particle-step is up to ~1.5 x an idle machine's.", "",
+              "| sweep | run | Scale (m) | d (m) | particles | steps | dt fracture phase (s) | wall time (s) | us per particle-step |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        for name, v in data.items():
+            for s in v["runs"]:
+                L.append(f"| {name} | {label(s)}{'' if s['undercut'].startswith('waterline notch') else ', ' + s['undercut']} | "
+                         f"{s['scale']:g} | {s['d']:.2f} | {s['n_particles']} | {s['n_steps']} | {s['dt']:.3g} | "
+                         f"{s['wall_time_s']:.0f} | {s['us_per_particle_step']:.2f} |")
+        L.append("")
+    L += [MARK_END, ""]
+    return L
+
+
+def _g(v):
+    return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
+
+
+def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
+    """Does undercutting raise broken bonds and move fractures more than 100 m upstream (the seed's finding)?"""
+    base = [s for s in rows if s["undercut"] == "no undercut"]
+    if not base:
+        return []
+    b = base[0]
+    lim = 2 * noise_rel if math.isfinite(noise_rel) else math.nan
+    out = []
+    for s in rows:
+        if s is b:
+            continue
+        ratio = s["broken_per_100m_front"] / b["broken_per_100m_front"] if b["broken_per_100m_front"] else math.inf
+        far = s["furthest_broken"]
+        raised = ("raises" if ratio > 1 + lim else "lowers" if ratio < 1 - lim else "does not change") \
+            if math.isfinite(lim) else ("raises" if ratio > 1 else "does not raise")
+        out.append(f"* {s['undercut']}: {raised} the broken bonds per metre of front (x{_f(ratio)}); furthest broken "
+                   f"bond {_f(far, 0)} m from the front "
+                   + ("(more than 100 m upstream)" if far is not None and far > 100.0 else "(within 100 m)") + ".")
+    return out + [""]
+
+
+def replace_block(doc_text: str, block: str) -> str:
+    """``doc_text`` with the seed-size block replaced by ``block`` (inserted before the first '## ' heading
+    after the title when the document has none yet)."""
+    if MARK_BEGIN in doc_text and MARK_END in doc_text:
+        a = doc_text.index(MARK_BEGIN)
+        b = doc_text.index(MARK_END) + len(MARK_END)
+        return doc_text[:a] + block.rstrip("\n") + doc_text[b:]
+    lines = doc_text.splitlines()
+    for k, line in enumerate(lines):
+        if k > 0 and line.startswith("## "):
+            return "\n".join(lines[:k] + block.rstrip("\n").splitlines() + [""] + lines[k:]) + "\n"
+    return doc_text.rstrip("\n") + "\n\n" + block
+
+
+def write(doc: Path, runs: Path) -> None:
+    """Write (or replace) the seed-size block of ``doc`` from the runs under ``runs``."""
+    data = collect(runs)
+    block = "\n".join(section(data, runs, doc.parent / "study")) + "\n"
+    text = doc.read_text() if doc.exists() else "# The Bowdoin study, run here\n\n"
+    doc.write_text(replace_block(text, block))
