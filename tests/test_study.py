@@ -16,7 +16,8 @@ def fake(scale, broken_percent, rule="seed", length=200.0, width=30.0, lattice="
     return dict(dir=None, id=f"s{scale}", scale=scale, d=1.1225 * scale, rule=rule, lattice=lattice, settle=settle,
                 length=length, width=width, front_x=length, undercut=undercut, n_particles=20_000, n_bonds=n_bonds,
                 broken_bonds=broken, broken_percent=100.0 * broken / n_bonds,
-                broken_per_100m_front=100.0 * broken / width, broken_near_front=near,
+                broken_per_100m_front=100.0 * broken / width, front_per_100m=100.0 * broken / width,
+                front_share=near, wall_per_100m=0.0,
                 crevasse_bonds=10, furthest_upstream_crevasse_from_front=furthest, furthest_broken=furthest,
                 median_broken_distance=0.5 * furthest, max_strain_above_sea_level=1e-3,
                 kinetic_energy_drop_by_fracture=1e3, ke_at_fracture=1e5, wall_time_s=600.0, n_steps=9000, dt=1e-3,
@@ -40,12 +41,13 @@ def test_seed_section_reports_the_fitted_trend_noise_domain_check_and_undercut_v
     assert text.startswith(ss.MARK_BEGIN) and text.rstrip().endswith(ss.MARK_END)
     assert "1 of 13 runs of this section had not finished" in text
     assert "broken % ~ Scale^(-1.44 +- " in text and "0.0 s.e. away" in text        # seed rule: the seed's law
+    assert "front zone (within 100 m of the front): broken % ~ Scale^(0.00 +- " in text   # constant share
     assert "Scale 6 m, seed rule, 400 m x 60 m" in text
     # noise floor from three members 1.1, 1.0, 0.9 x: relative sd 10 %
     assert "relative s.d. 10 %" in text and "Scale 6 m, seed rule, step 0.5005 x critical" in text
     # the doubled strip: twice the width and half the share of all bonds -> x1.00 per metre of front
-    assert "per metre of front by x1.00" in text and "within twice the noise floor" in text
-    assert "front-wide undercut 40 m x 60 m: raises the broken bonds per metre of front (x3.00)" in text
+    assert "broken bonds per metre of front by x1.00" in text and "within twice the noise floor" in text
+    assert "front-wide undercut 40 m x 60 m: raises the front zone's broken bonds (x3.00)" in text
     assert "(more than 100 m upstream)" in text
     assert "| Scale (m) | d (m) |" in text
     for fig in ("seed_size_trend.png", "seed_domain_profile.png", "seed_undercut_profile.png"):

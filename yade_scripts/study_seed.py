@@ -25,19 +25,20 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-SWEEPS = ("seed_sizes", "seed_noise", "seed_undercuts")
+SWEEPS = {"seed_sizes": "sizes", "seed_noise": "noise", "seed_undercuts": "undercuts"}   # sweep -> RUNS/<folder>
 SEED_BROKEN = {4.0: 0.7, 1.75: 2.3}   # % broken bonds at HiDEM Scale 4 m and 1.75 m, seed section 2.1 (Fig. S2)
 EPS_C = 3.0e-4                        # the seed's critical strain (Table S1), for strain ratios
-NEAR = 170.0                          # m, the reduced strip's free length (200 m - the 30 m upstream wall)
+FRONT = 100.0                         # m, the front zone: bonds within this distance of the front
+WALL = 50.0                           # m, the wall zone: the held upstream band and this much ice downstream of it
 MARK_BEGIN, MARK_END = "<!-- BEGIN seed-sizes (generated) -->", "<!-- END seed-sizes -->"
 
 
 def run_experiments(runs: Path, jobs: int) -> None:
     from .sweep import run_sweep
 
-    for name in SWEEPS:
+    for name, folder in SWEEPS.items():
         print(f"[study] {name}", file=sys.stderr)
-        run_sweep(ROOT / "configs" / "sweeps" / f"{name}.toml", runs / name, jobs=jobs)
+        run_sweep(ROOT / "configs" / "sweeps" / f"{name}.toml", runs / folder, jobs=jobs)
 
 
 # --------------------------------------------------------------------------
@@ -65,6 +66,9 @@ def describe(run_dir: Path) -> dict | None:
         series = rd.series()
     width = cfg.scene.width
     xm = 0.5 * (x0[pairs[:, 0], 0] + x0[pairs[:, 1], 0])
+    # the wall zone: where the held upstream band meets the free ice (a boundary of the cropped domain)
+    wall = xm - x0[:, 0].min() <= cfg.boundary.fix_upstream + WALL
+    free = broken & ~wall
     t_f = cfg.fracture.after_time
     ke_t, ke = series["time"], series["kinetic_energy"]
     s.update(
@@ -73,9 +77,11 @@ def describe(run_dir: Path) -> dict | None:
         length=cfg.scene.length, width=width, front_x=front,
         undercut=_undercut_name(cfg),
         broken_per_100m_front=100.0 * s["broken_bonds"] / width,
-        broken_near_front=mt.share_broken_near_front(x0, pairs, broken, front, NEAR),
-        furthest_broken=float(front - xm[broken].min()) if broken.any() else None,
-        median_broken_distance=float(np.median(front - xm[broken])) if broken.any() else None,
+        front_per_100m=100.0 * int(np.sum(broken & (front - xm <= FRONT))) / width,
+        front_share=mt.share_broken_near_front(x0, pairs, broken, front, FRONT),
+        wall_per_100m=100.0 * int(np.sum(broken & wall)) / width,
+        furthest_broken=float(front - xm[free].min()) if free.any() else None,
+        median_broken_distance=float(np.median(front - xm[free])) if free.any() else None,
         ke_at_fracture=float(np.interp(t_f, ke_t, ke)),
         us_per_particle_step=1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1),
         profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 300.0)),
@@ -97,14 +103,18 @@ def _undercut_name(cfg) -> str:
 
 
 def collect(runs: Path) -> dict:
-    """Every completed run of the seed sweeps, by sweep name (runs not finished are counted, not read)."""
+    """Every completed run of the seed sweeps, by sweep name; ``pending`` counts the sweep's points (its file under
+    configs/sweeps/) that have no completed run yet."""
+    from .sweep import expand, load_sweep
+
     out = {}
-    for name in SWEEPS:
-        d = runs / name
+    for name, folder in SWEEPS.items():
+        d = runs / folder
         dirs = sorted(p for p in d.iterdir() if p.is_dir() and (p / "config.resolved.toml").exists()) \
             if d.is_dir() else []
         done = [x for x in (describe(p) for p in dirs) if x is not None]
-        out[name] = dict(runs=done, pending=len(dirs) - len(done))
+        planned = len(expand(load_sweep(ROOT / "configs" / "sweeps" / f"{name}.toml")))
+        out[name] = dict(runs=done, pending=max(planned - len(done), 0))
     return out
 
 
@@ -161,30 +171,52 @@ def doubled(data: dict) -> dict | None:
 # figures
 # --------------------------------------------------------------------------
 
+MEASURES = (("broken_percent", "all bonds (the seed's measure)", "o", "-"),
+            ("front_share", f"front zone (within {FRONT:.0f} m of the front)", "^", ":"))
+RULES = (("seed", "C0", "seed rule"), ("hidem_v2", "C3", "HiDEM v2.1.1 rule"))
+
+
+def size_fits(data: dict, rel_noise: float) -> dict:
+    """{(rule, measure): PowerLaw} of broken bonds against Scale over the reduced-strip runs (2 sizes or more)."""
+    from postprocess.compare_runs import power_law_fit
+
+    fits = {}
+    for rule, _, _ in RULES:
+        pts = size_series(data, rule)
+        for key, _, _, _ in MEASURES:
+            xy = [(s["scale"], s[key]) for s in pts if s.get(key) is not None and s[key] > 0]
+            if len(xy) >= 2:
+                fits[(rule, key)] = power_law_fit(*zip(*xy), rel_noise=rel_noise if math.isfinite(rel_noise) else None)
+    return fits
+
+
 def plot_trend(data: dict, fits: dict, rel: float, path: Path) -> None:
-    """Broken bonds (%) against HiDEM's Scale on log-log axes: both rules, their fits, the seed's end points."""
+    """Broken bonds (%) against HiDEM's Scale on log-log axes: both rules and both measures, their fits, and the
+    seed's end points."""
     from postprocess.post import _plt
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
-    for rule, colour, name in (("seed", "C0", "seed rule"), ("hidem_v2", "C3", "HiDEM v2.1.1 rule")):
+    fig, ax = plt.subplots(figsize=(7.2, 4.8), constrained_layout=True)
+    for rule, colour, name in RULES:
         pts = size_series(data, rule)
-        if not pts:
-            continue
-        x = np.array([s["scale"] for s in pts])
-        y = np.array([s["broken_percent"] for s in pts])
-        err = y * rel if math.isfinite(rel) else None
-        ax.errorbar(x, y, yerr=err, fmt="o", color=colour, capsize=3, label=f"{name} (this model)")
-        f = fits.get(rule)
-        if f is not None:
-            xx = np.linspace(min(x.min(), 1.75), max(x.max(), 6.0), 50)
-            ax.plot(xx, f(xx), "-", color=colour, lw=1,
-                    label=f"fit: Scale^({f.exponent:.2f} +- {f.se:.2f})" if math.isfinite(f.se)
-                    else f"fit: Scale^({f.exponent:.2f})")
-    if rel and math.isfinite(rel):
+        for key, what, marker, ls in MEASURES:
+            xy = [(s["scale"], s[key]) for s in pts if s.get(key) is not None and s[key] > 0]
+            if not xy:
+                continue
+            x, y = map(np.array, zip(*xy))
+            ax.errorbar(x, y, yerr=y * rel if math.isfinite(rel) else None, fmt=marker, color=colour, capsize=3,
+                        mfc=colour if marker == "o" else "none", label=f"{name}, {what}")
+            f = fits.get((rule, key))
+            if f is not None:
+                xx = np.linspace(min(x.min(), 1.75), max(x.max(), 6.0), 50)
+                ax.plot(xx, f(xx), ls, color=colour, lw=1,
+                        label=f"  fit Scale^({f.exponent:.2f} +- {f.se:.2f})" if math.isfinite(f.se)
+                        else f"  fit Scale^({f.exponent:.2f})")
+    if math.isfinite(rel):
         ax.text(0.02, 0.02, f"bars: noise floor, {100 * rel:.0f} % (1 s.d.)", transform=ax.transAxes, fontsize=8)
     sx = np.array(sorted(SEED_BROKEN))
-    ax.plot(sx, [SEED_BROKEN[v] for v in sx], "k--", marker="s", label="seed (Fig. S2): 0.7 % at 4 m, 2.3 % at 1.75 m")
+    ax.plot(sx, [SEED_BROKEN[v] for v in sx], "k--", marker="s",
+            label="seed (Fig. S2), all bonds: 0.7 % at 4 m, 2.3 % at 1.75 m")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xticks([1.75, 2, 3, 4, 5, 6])
@@ -192,7 +224,7 @@ def plot_trend(data: dict, fits: dict, rel: float, path: Path) -> None:
     ax.minorticks_off()
     ax.set_xlabel("HiDEM Scale (m)")
     ax.set_ylabel("broken bonds at 15 s (%)")
-    ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
+    ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -245,14 +277,21 @@ def _f(v, nd=2, unit=""):
 def _row(s: dict) -> str:
     return (f"| {s['scale']:g} | {s['d']:.2f} | {label(s).split(', ', 1)[1] if ', ' in label(s) else ''} | "
             f"{s['n_particles']} | {s['n_bonds']} | {s['broken_bonds']} | {s['broken_percent']:.3f} | "
-            f"{_f(s['broken_per_100m_front'], 0)} | {_f(s['broken_near_front'], 3)} | {s['crevasse_bonds']} | "
-            f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
+            f"{_f(s['front_per_100m'], 0)} | {_f(s['front_share'], 3)} | {_f(s['wall_per_100m'], 0)} | "
+            f"{s['crevasse_bonds']} | {_f(s['furthest_upstream_crevasse_from_front'], 0)} | "
+            f"{_f(s['furthest_broken'], 0)} |")
 
 
-TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) | broken per 100 m of front "
-              f"| broken within {NEAR:.0f} m of the front (%) | crevasse bonds (strain > 0.01) | furthest crevasse "
-              "from the front (m) | furthest broken bond from the front (m) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) "
+              f"| front zone: broken per 100 m of front | front zone: broken (%) | wall zone: broken per 100 m of front "
+              "| crevasse bonds (strain > 0.01) | furthest crevasse from the front (m) "
+              "| furthest broken bond from the front, wall zone excluded (m) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+ZONES = (f"*Front zone*: the bonds within {FRONT:.0f} m of the front (initial midpoints). *Wall zone*: the held "
+         f"upstream band and the {WALL:.0f} m of free ice downstream of it, where the cropped domain's boundary "
+         "concentrates stress (its breaks are an artefact of the cropping and are counted apart). Broken per 100 m of "
+         "front: broken bonds divided by the strip's width, so strips of different widths compare. *Broken (%)*: "
+         "of all the domain's bonds, the seed's measure.")
 
 
 def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
@@ -279,15 +318,10 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
     members = noise_members(data)
     # ------------------------------------------------------------ the size trend
     seed_exp = math.log(SEED_BROKEN[1.75] / SEED_BROKEN[4.0]) / math.log(1.75 / 4.0)
-    fits = {}
-    for rule in ("seed", "hidem_v2"):
-        pts = size_series(data, rule)
-        if len(pts) >= 2:
-            fits[rule] = power_law_fit([s["scale"] for s in pts], [s["broken_percent"] for s in pts],
-                                       rel_noise=noise_rel if math.isfinite(noise_rel) else None)
+    fits = size_fits(data, noise_rel)
     sizes = size_series(data, "seed") + size_series(data, "hidem_v2")
     if sizes:
-        L += ["### Broken bonds against particle size", "", *TABLE_HEAD, *[_row(s) for s in sizes], ""]
+        L += ["### Broken bonds against particle size", "", *TABLE_HEAD, *[_row(s) for s in sizes], "", ZONES, ""]
         if fits:
             plot_trend(data, fits, noise_rel, doc_dir / "seed_size_trend.png")
             L += [f"![size trend]({rel}/seed_size_trend.png)", ""]
@@ -297,19 +331,20 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               f"of the bonds: mean {_f(mean6, 3)} %, relative s.d. {_f(100 * noise_rel, 0)} %. Every fit below "
               "uses the larger of the residual standard error and this noise (a 1 s.d. relative noise s of each "
               "point gives se(b) = s / sqrt(sum (ln s_i - mean)^2)).", ""]
-        for rule, f in fits.items():
+        for (rule, key), f in fits.items():
             name = "seed rule (eps + 0.05 rad^-1 |dtheta| >= eps_c)" if rule == "seed" else \
                 "HiDEM v2.1.1 rule (eps + (0.05 m / L) max|dtheta_k| >= eps_c)"
+            what = dict((m[0], m[1]) for m in MEASURES)[key]
             sig = f.sigmas_from(seed_exp)
-            L.append(f"* **{name}**: broken % ~ Scale^({f.exponent:.2f} +- {_f(f.se)}) over {f.n} sizes "
+            L.append(f"* **{name}**, {what}: broken % ~ Scale^({f.exponent:.2f} +- {_f(f.se)}) over {f.n} sizes "
                      f"(1 s.e.); the seed's end points give Scale^{seed_exp:.2f}"
                      + (f", {sig:.1f} s.e. away." if math.isfinite(sig) else "."))
         at4 = [s for s in size_series(data, "seed") if s["scale"] == 4.0]
         if at4:
             s4 = at4[0]
             L += ["", f"At Scale 4 m the seed reports 0.7 % of its bonds broken on the whole Bowdoin front; here "
-                      f"{s4['broken_percent']:.2f} % of the strip's bonds, {_f(s4['broken_near_front'], 2)} % of those "
-                      f"within {NEAR:.0f} m of the front. A share of all bonds depends on how much unbroken ice the "
+                      f"{s4['broken_percent']:.2f} % of the strip's bonds, {_f(s4['front_share'], 2)} % of those "
+                      f"within {FRONT:.0f} m of the front. A share of all bonds depends on how much unbroken ice the "
                       "domain holds upstream (the seed's domain reaches kilometres upstream of the front), so only "
                       "its trend with size, not its value, is comparable."]
         L.append("")
@@ -326,14 +361,15 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         plot_profiles([s0, big], [label(s0), label(big)], doc_dir / "seed_domain_profile.png",
                       "where the bonds break")
         L += [f"![domain profile]({rel}/seed_domain_profile.png)", ""]
-        per = big["broken_per_100m_front"] / s0["broken_per_100m_front"] if s0["broken_per_100m_front"] else math.nan
-        near = big["broken_near_front"] / s0["broken_near_front"] if s0["broken_near_front"] else math.nan
+        per = big["front_per_100m"] / s0["front_per_100m"] if s0["front_per_100m"] else math.nan
+        near = big["front_share"] / s0["front_share"] if s0["front_share"] else math.nan
         lim = 2 * noise_rel if math.isfinite(noise_rel) else math.nan
         verdict = ("within twice the noise floor" if math.isfinite(lim) and abs(per - 1) <= lim and abs(near - 1) <= lim
                    else "by more than twice the noise floor" if math.isfinite(lim) else "(no noise floor measured)")
-        L += [f"Doubling the domain changes the broken bonds per metre of front by x{per:.2f} and the broken share "
-              f"within {NEAR:.0f} m of the front by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 0)} % 1 s.d.). "
-              f"Furthest broken bond {_f(s0['furthest_broken'], 0)} m against {_f(big['furthest_broken'], 0)} m from "
+        L += [f"Doubling the domain changes the front zone's broken bonds per metre of front by x{per:.2f} and its "
+              f"broken share by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 0)} % 1 s.d.). "
+              f"Wall zone: {_f(s0['wall_per_100m'], 0)} against {_f(big['wall_per_100m'], 0)} broken bonds per 100 m "
+              f"of front. Furthest broken bond outside the wall zone {_f(s0['furthest_broken'], 0)} m against {_f(big['furthest_broken'], 0)} m from "
               f"the front; median distance of the broken bonds {_f(s0['median_broken_distance'], 0)} m against "
               f"{_f(big['median_broken_distance'], 0)} m. The share of all bonds falls from "
               f"{s0['broken_percent']:.3f} % to {big['broken_percent']:.3f} % because the doubled strip adds unbroken "
@@ -371,11 +407,11 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               "along the front (half of the strip's front is undercut; a strip wide enough for two separate "
               "plumes, 120 m, would cost four times as much, about 2 h per run here). The size trend's Scale 4 m "
               "run with the waterline notch is the last row.", "",
-              "| scenario | particles | broken (%) | broken per 100 m of front | crevasse bonds | largest strain above sea level (eps_c) | furthest crevasse from the front (m) | furthest broken bond from the front (m) |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| scenario | particles | broken (%) | front zone: broken per 100 m of front | wall zone: broken per 100 m of front | crevasse bonds | largest strain above sea level (eps_c) | furthest crevasse from the front (m) | furthest broken bond from the front, wall zone excluded (m) |",
+              "|---|---|---|---|---|---|---|---|---|"]
         for s in rows:
             L.append(f"| {s['undercut']} | {s['n_particles']} | {s['broken_percent']:.3f} | "
-                     f"{_f(s['broken_per_100m_front'], 0)} | {s['crevasse_bonds']} | "
+                     f"{_f(s['front_per_100m'], 0)} | {_f(s['wall_per_100m'], 0)} | {s['crevasse_bonds']} | "
                      f"{s['max_strain_above_sea_level'] / EPS_C:.2f} | "
                      f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
         L.append("")
@@ -419,12 +455,12 @@ def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
     for s in rows:
         if s is b:
             continue
-        ratio = s["broken_per_100m_front"] / b["broken_per_100m_front"] if b["broken_per_100m_front"] else math.inf
+        ratio = s["front_per_100m"] / b["front_per_100m"] if b["front_per_100m"] else math.inf
         far = s["furthest_broken"]
         raised = ("raises" if ratio > 1 + lim else "lowers" if ratio < 1 - lim else "does not change") \
             if math.isfinite(lim) else ("raises" if ratio > 1 else "does not raise")
-        out.append(f"* {s['undercut']}: {raised} the broken bonds per metre of front (x{_f(ratio)}); furthest broken "
-                   f"bond {_f(far, 0)} m from the front "
+        out.append(f"* {s['undercut']}: {raised} the front zone's broken bonds (x{_f(ratio)}); furthest broken "
+                   f"bond outside the wall zone {_f(far, 0)} m from the front "
                    + ("(more than 100 m upstream)" if far is not None and far > 100.0 else "(within 100 m)") + ".")
     return out + [""]
 
