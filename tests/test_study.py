@@ -3,7 +3,6 @@ numbers in the text follow the runs, and regenerating one part keeps the other p
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from yade_scripts import study, study_seed as ss
 

@@ -283,7 +283,7 @@ def _row(s: dict) -> str:
 
 
 TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) "
-              f"| front zone: broken per 100 m of front | front zone: broken (%) | wall zone: broken per 100 m of front "
+              "| front zone: broken per 100 m of front | front zone: broken (%) | wall zone: broken per 100 m of front "
               "| crevasse bonds (strain > 0.01) | furthest crevasse from the front (m) "
               "| furthest broken bond from the front, wall zone excluded (m) |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -296,8 +296,6 @@ ZONES = (f"*Front zone*: the bonds within {FRONT:.0f} m of the front (initial mi
 
 def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
     """The markdown of the seed-size section (figures copied to doc_dir)."""
-    from postprocess.compare_runs import power_law_fit
-
     doc_dir.mkdir(parents=True, exist_ok=True)
     rel = doc_dir.name
     n_done = sum(len(v["runs"]) for v in data.values())
