@@ -42,11 +42,13 @@ def free_port() -> int:
 
 @pytest.fixture
 def dask_cluster():
-    """A Dask scheduler and one worker on 127.0.0.1 (no dashboards); stopped afterwards."""
+    """A Dask scheduler and one worker on 127.0.0.1 (no dashboards; their HTTP servers, which Dask starts even
+    without one, on 127.0.0.1 too); stopped afterwards. Yields (address, [scheduler, worker] processes)."""
     port = free_port()
     addr = f"tcp://127.0.0.1:{port}"
     sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                              "--port", str(port), "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              "--port", str(port), "--no-dashboard", "--dashboard-address", "127.0.0.1:0"],
+                             stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, cwd=ROOT)
     worker = None
     try:
@@ -57,9 +59,10 @@ def dask_cluster():
             except OSError:
                 time.sleep(0.1)
         worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "2",
-                                   "--host", "127.0.0.1", "--no-dashboard", "--nworkers", "1"],
+                                   "--host", "127.0.0.1", "--no-dashboard", "--dashboard-address", "127.0.0.1:0",
+                                   "--nworkers", "1"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
-        yield addr
+        yield addr, [sched, worker]
     finally:
         for p in (worker, sched):
             if p is not None:
@@ -74,8 +77,13 @@ def dask_cluster():
 def test_two_point_sweep_through_a_loopback_dask_scheduler(tmp_path, dask_cluster):
     sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [2.0, 2.5]})
     out = tmp_path / "out"
-    p = hidem("sweep", sw, "--out", out, "--scheduler", dask_cluster, timeout=600)
+    addr, procs = dask_cluster
+    p = hidem("sweep", sw, "--out", out, "--scheduler", addr, timeout=600)
     assert p.returncode == 0, p.stderr
+    psutil = pytest.importorskip("psutil")
+    listening = {c.laddr.ip for proc in procs for c in psutil.Process(proc.pid).net_connections(kind="inet")
+                 if c.status == psutil.CONN_LISTEN}
+    assert listening and listening <= {"127.0.0.1", "::1"}, listening
     rows = read_summary(out)
     assert set(rows) == {"diameter=2", "diameter=2.5"}
     for rid, r in rows.items():
