@@ -348,6 +348,14 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
             L.append(f"* **{name}**, {what}: broken % ~ Scale^({f.exponent:.2f} +- {_f(f.se)}) over {f.n} sizes "
                      f"(1 s.e.); the seed's end points give Scale^{seed_exp:.2f}"
                      + (f", {sig:.1f} s.e. away." if math.isfinite(sig) else "."))
+        for rule, _, name in RULES:
+            pts = size_series(data, rule)
+            if len(pts) >= 2:
+                area = ", ".join(f"{s['front_per_100m'] / 100.0 * s['scale'] ** 2:.0f}" for s in pts)
+                scales = ", ".join(f"{s['scale']:g}" for s in pts)
+                L.append(f"* Crack-area proxy, {name}: front-zone broken bonds per metre of front x Scale^2 = {area} m "
+                         f"at Scale {scales} m (a bond stands for about Scale^2 of crack surface: a constant proxy "
+                         "means the same cracks cut at every size, and then the broken share falls as Scale).")
         at4 = [s for s in size_series(data, "seed") if s["scale"] == 4.0]
         if at4:
             s4 = at4[0]
