@@ -383,14 +383,27 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         lim = 2 * noise_rel if math.isfinite(noise_rel) else math.nan
         verdict = ("within twice the noise floor" if math.isfinite(lim) and abs(per - 1) <= lim and abs(near - 1) <= lim
                    else "by more than twice the noise floor" if math.isfinite(lim) else "(no noise floor measured)")
+        dens = (_front_bonds(big) / _front_bonds(s0)) if _front_bonds(s0) else math.nan
         L += [f"Doubling the domain changes the front zone's broken bonds per metre of front by x{per:.2f} and its "
-              f"broken share by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 0)} % 1 s.d.). "
+              f"broken share by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 1)} % 1 s.d.). The two measures differ "
+              f"because the narrow strip holds fewer bonds per metre of front (x{_f(dens)} in the doubled strip: "
+              f"{s0['width'] / (s0['d'] * math.sqrt(3) / 2):.1f} rows of particles across {s0['width']:g} m, "
+              "with the missing neighbours at its sides): the same crack length cuts fewer of them. "
               f"Wall zone: {_f(s0['wall_per_100m'], 0)} against {_f(big['wall_per_100m'], 0)} broken bonds per 100 m "
-              f"of front. Furthest broken bond outside the wall zone {_f(s0['furthest_broken'], 0)} m against {_f(big['furthest_broken'], 0)} m from "
-              f"the front; median distance of the broken bonds {_f(s0['median_broken_distance'], 0)} m against "
-              f"{_f(big['median_broken_distance'], 0)} m. The share of all bonds falls from "
-              f"{s0['broken_percent']:.3f} % to {big['broken_percent']:.3f} % because the doubled strip adds unbroken "
-              "ice upstream.", ""]
+              f"of front. Furthest broken bond outside the wall zone {_f(s0['furthest_broken'], 0)} m against "
+              f"{_f(big['furthest_broken'], 0)} m from the front; median distance of the broken bonds "
+              f"{_f(s0['median_broken_distance'], 0)} m against {_f(big['median_broken_distance'], 0)} m. The share of "
+              f"all bonds falls from {s0['broken_percent']:.3f} % to {big['broken_percent']:.3f} % because the doubled "
+              "strip adds unbroken ice upstream.", ""]
+        far0, far1 = s0["furthest_broken"], big["furthest_broken"]
+        if far0 is not None and far1 is not None and far0 > far1 + 2 * s0["d"]:
+            L += [f"**What the reduced strip can and cannot show.** Its breaks beyond {far1:.0f} m of the front (up to "
+                  f"{far0:.0f} m, and all of its wall zone's) have no counterpart in the doubled strip: they come from "
+                  "the short domain (the upstream wall 170 m behind the front; in the side views they break when the "
+                  "front calves, which suggests the released stress reflecting from the rigid wall). Near the front "
+                  "the two "
+                  "strips agree; fractures more than 100 m upstream, the seed's undercut finding, cannot be judged "
+                  "on the reduced strip.", ""]
     # ------------------------------------------------------------ lattice and settling at 4 m
     und = data.get("seed_undercuts", {}).get("runs", [])
     s4 = [s for s in size_series(data, "seed") if s["scale"] == 4.0]
@@ -429,7 +442,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         for s in rows:
             L.append(f"| {s['undercut']} | {s['n_particles']} | {s['broken_percent']:.3f} | "
                      f"{_f(s['front_per_100m'], 0)} | {_f(s['wall_per_100m'], 0)} | {s['crevasse_bonds']} | "
-                     f"{s['max_strain_above_sea_level'] / EPS_C:.2f} | "
+                     f"{_strain(s)} | "
                      f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
         L.append("")
         plot_profiles(rows, [s["undercut"] for s in rows], doc_dir / "seed_undercut_profile.png",
@@ -438,6 +451,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         figs = _compare(rows, runs, doc_dir, "undercuts")
         L += [f"![{f}]({rel}/{f})\n" for f in figs]
         L += undercut_verdict(rows, noise_rel)
+    L += verdict_section(data, fits, seed_exp, noise_rel)
     # ------------------------------------------------------------ cost
     every = [s for v in data.values() for s in v["runs"]]
     if every:
@@ -457,8 +471,58 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
     return L
 
 
+def _strain(s: dict) -> str:
+    """Largest bond strain above sea level in units of eps_c, while no bond has broken (broken pieces drift apart and
+    their strain means nothing)."""
+    return "bonds broke" if s["broken_bonds"] else f"{s['max_strain_above_sea_level'] / EPS_C:.2f}"
+
+
+def _front_bonds(s: dict) -> float:
+    """Bonds in the front zone per 100 m of front (from its broken count and share)."""
+    return 100.0 * s["front_per_100m"] / s["front_share"] if s.get("front_share") else math.nan
+
+
 def _g(v):
     return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
+
+
+def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -> list[str]:
+    """What is and is not reproduced, from the numbers above."""
+    L = ["### What is and is not reproduced", ""]
+    for rule, _, name in RULES:
+        for key, what, _, _ in MEASURES:
+            f = fits.get((rule, key))
+            if f is None:
+                continue
+            sig = f.sigmas_from(seed_exp)
+            if math.isfinite(f.se) and abs(f.exponent) <= 2 * f.se:
+                trend = "no significant trend with size"
+            else:
+                trend = "more broken bonds at smaller sizes" if f.exponent < 0 else "fewer broken bonds at smaller sizes"
+            seed = ("consistent with the seed's exponent" if math.isfinite(sig) and sig <= 2 else
+                    "not the seed's trend" if math.isfinite(sig) else "no error estimate")
+            L.append(f"* {name}, {what}: Scale^({f.exponent:.2f} +- {_f(f.se)}) over Scale {min(f_x(data, rule)):g}-"
+                     f"{max(f_x(data, rule)):g} m: {trend}; {seed} (Scale^{seed_exp:.2f}, {_f(sig, 1)} s.e.).")
+    und = [s for s in data.get("seed_undercuts", {}).get("runs", []) if not s["undercut"].startswith("waterline")]
+    if und:
+        broke = [s for s in und if s["broken_bonds"]]
+        L.append("* Undercuts at Scale 4 m: " + (
+            "no submarine undercut scenario broke a bond in the 5 s fracture phase (" +
+            ", ".join(s["undercut"] for s in und) + "); only the waterline notch did. The seed's finding (undercutting "
+            "raises the fracturing and moves it more than 100 m upstream) is not reproduced on this strip: near "
+            "flotation (225 m of water under 250 m of ice) the ice above a submarine undercut is almost buoyant, so "
+            "removing ice below it hardly loads it; the seed's Bowdoin front carries a taller dry cliff and the stresses "
+            "of its flow, which this unstressed elastic lattice has not." if not broke else
+            "bonds broke in " + ", ".join(f"{s['undercut']} ({s['broken_percent']:.3f} %)" for s in broke) + "."))
+    pending = {name: v["pending"] for name, v in data.items() if v["pending"]}
+    if pending:
+        L.append("* Not finished when this was written: " + ", ".join(f"{n} runs of `{k}`" for k, n in pending.items())
+                 + " (`make study-seed` resumes them and rewrites this block).")
+    return L + [""]
+
+
+def f_x(data: dict, rule: str) -> list[float]:
+    return [s["scale"] for s in size_series(data, rule)] or [math.nan]
 
 
 def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
@@ -472,13 +536,19 @@ def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
     for s in rows:
         if s is b:
             continue
-        ratio = s["front_per_100m"] / b["front_per_100m"] if b["front_per_100m"] else math.inf
         far = s["furthest_broken"]
-        raised = ("raises" if ratio > 1 + lim else "lowers" if ratio < 1 - lim else "does not change") \
-            if math.isfinite(lim) else ("raises" if ratio > 1 else "does not raise")
-        out.append(f"* {s['undercut']}: {raised} the front zone's broken bonds (x{_f(ratio)}); furthest broken "
-                   f"bond outside the wall zone {_f(far, 0)} m from the front "
-                   + ("(more than 100 m upstream)" if far is not None and far > 100.0 else "(within 100 m)") + ".")
+        if not b["front_per_100m"]:
+            what = ("breaks bonds where the strip without an undercut breaks none "
+                    f"({_f(s['front_per_100m'], 0)} per 100 m of front in the front zone)"
+                    if s["front_per_100m"] else "breaks no bond either")
+        else:
+            ratio = s["front_per_100m"] / b["front_per_100m"]
+            what = (("raises" if ratio > 1 + lim else "lowers" if ratio < 1 - lim else "does not change")
+                    if math.isfinite(lim) else ("raises" if ratio > 1 else "does not raise")) + \
+                f" the front zone's broken bonds (x{ratio:.2f})"
+        where = ("" if far is None else f"; furthest broken bond outside the wall zone {far:.0f} m from the front "
+                 + ("(more than 100 m upstream)" if far > 100.0 else "(within 100 m)"))
+        out.append(f"* {s['undercut']}: {what}{where}.")
     return out + [""]
 
 
