@@ -50,8 +50,8 @@ def test_seed_section_reports_the_fitted_trend_noise_domain_check_and_undercut_v
     assert "(more than 100 m upstream)" in text
     assert ("seed rule, all bonds (the seed's measure): Scale^(-1.44 +- 0.35) over Scale 4-6 m: more broken bonds at "
             "smaller sizes; consistent with the seed's exponent") in text
-    assert "bonds broke in no undercut (0.200 %), front-wide undercut 40 m x 60 m (0.600 %)." in text
-    assert "Not finished when this was written: 1 runs of `seed_noise`" in text
+    assert "Undercuts at Scale 4 m: bonds broke in front-wide undercut 40 m x 60 m (0.600 %)." in text
+    assert "Not finished when this was written: 1 run of `seed_noise`" in text
     assert "| Scale (m) | d (m) |" in text
     for fig in ("seed_size_trend.png", "seed_domain_profile.png", "seed_undercut_profile.png"):
         assert (tmp_path / "study" / fig).stat().st_size > 10_000

@@ -450,7 +450,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         L += [f"![undercut profile]({rel}/seed_undercut_profile.png)", ""]
         figs = _compare(rows, runs, doc_dir, "undercuts")
         L += [f"![{f}]({rel}/{f})\n" for f in figs]
-        L += undercut_verdict(rows, noise_rel)
+        L += undercut_verdict(rows, noise_rel, far_limit(data))
     L += verdict_section(data, fits, seed_exp, noise_rel)
     # ------------------------------------------------------------ cost
     every = [s for v in data.values() for s in v["runs"]]
@@ -503,7 +503,8 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
                     "not the seed's trend" if math.isfinite(sig) else "no error estimate")
             L.append(f"* {name}, {what}: Scale^({f.exponent:.2f} +- {_f(f.se)}) over Scale {min(f_x(data, rule)):g}-"
                      f"{max(f_x(data, rule)):g} m: {trend}; {seed} (Scale^{seed_exp:.2f}, {_f(sig, 1)} s.e.).")
-    und = [s for s in data.get("seed_undercuts", {}).get("runs", []) if not s["undercut"].startswith("waterline")]
+    und = [s for s in data.get("seed_undercuts", {}).get("runs", [])
+           if not s["undercut"].startswith("waterline") and s["undercut"] != "no undercut"]
     if und:
         broke = [s for s in und if s["broken_bonds"]]
         L.append("* Undercuts at Scale 4 m: " + (
@@ -516,7 +517,8 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
             "bonds broke in " + ", ".join(f"{s['undercut']} ({s['broken_percent']:.3f} %)" for s in broke) + "."))
     pending = {name: v["pending"] for name, v in data.items() if v["pending"]}
     if pending:
-        L.append("* Not finished when this was written: " + ", ".join(f"{n} runs of `{k}`" for k, n in pending.items())
+        L.append("* Not finished when this was written: " + ", ".join(f"{n} run{'s' if n > 1 else ''} of `{k}`"
+                                                                    for k, n in pending.items())
                  + " (`make study-seed` resumes them and rewrites this block).")
     return L + [""]
 
@@ -525,7 +527,18 @@ def f_x(data: dict, rule: str) -> list[float]:
     return [s["scale"] for s in size_series(data, rule)] or [math.nan]
 
 
-def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
+def far_limit(data: dict) -> float:
+    """Distance from the front (m) beyond which the reduced strip's breaks are domain effects: the doubled strip's
+    furthest broken bond plus two diameters, when the reduced strip breaks further than that (else inf)."""
+    big = doubled(data)
+    small = [s for s in size_series(data, "seed") if s["scale"] == big["scale"]] if big else []
+    if not small or big["furthest_broken"] is None or small[0]["furthest_broken"] is None:
+        return math.inf
+    lim = big["furthest_broken"] + 2 * big["d"]
+    return lim if small[0]["furthest_broken"] > lim else math.inf
+
+
+def undercut_verdict(rows: list[dict], noise_rel: float, far_lim: float = math.inf) -> list[str]:
     """Does undercutting raise broken bonds and move fractures more than 100 m upstream (the seed's finding)?"""
     base = [s for s in rows if s["undercut"] == "no undercut"]
     if not base:
@@ -547,7 +560,9 @@ def undercut_verdict(rows: list[dict], noise_rel: float) -> list[str]:
                     if math.isfinite(lim) else ("raises" if ratio > 1 else "does not raise")) + \
                 f" the front zone's broken bonds (x{ratio:.2f})"
         where = ("" if far is None else f"; furthest broken bond outside the wall zone {far:.0f} m from the front "
-                 + ("(more than 100 m upstream)" if far > 100.0 else "(within 100 m)"))
+                 + ("(more than 100 m upstream" if far > 100.0 else "(within 100 m")
+                 + (f", but beyond the {far_lim:.0f} m that the doubled strip breaks: a domain effect)"
+                    if far > far_lim else ")"))
         out.append(f"* {s['undercut']}: {what}{where}.")
     return out + [""]
 
