@@ -130,6 +130,8 @@ def label(s: dict) -> str:
         extra.append(f"step {s['step']:g} x critical")
     if s["length"] != 200.0 or s["width"] != 30.0:
         extra.append(f"{s['length']:g} m x {s['width']:g} m")
+    if not s["undercut"].startswith("waterline notch"):
+        extra.append(s["undercut"])
     return f"Scale {s['scale']:g} m, {rule}" + (", " + ", ".join(extra) if extra else "")
 
 
@@ -463,7 +465,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               "|---|---|---|---|---|---|---|---|---|"]
         for name, v in data.items():
             for s in v["runs"]:
-                L.append(f"| {name} | {label(s)}{'' if s['undercut'].startswith('waterline notch') else ', ' + s['undercut']} | "
+                L.append(f"| {name} | {label(s)} | "
                          f"{s['scale']:g} | {s['d']:.2f} | {s['n_particles']} | {s['n_steps']} | {s['dt']:.3g} | "
                          f"{s['wall_time_s']:.0f} | {s['us_per_particle_step']:.2f} |")
         L.append("")
