@@ -11,7 +11,7 @@ Experiments (sweep files under configs/sweeps/):
 The seed's own sizes (HiDEM's Scale 6, 5, 4 m on a reduced strip: size trend with
 both breakage rules, domain check, lattice, settling and undercuts) are the part
 ``seed`` (yade_scripts/study_seed.py, sweeps ``seed_sizes``, ``seed_noise``,
-``seed_undercuts``); they take about 6 hours of one core.
+``seed_undercuts``); they take about 7 hours of one core.
 
 Each sweep runs through ``hidem sweep`` (resumable: completed runs are reused),
 every run is post-processed (``hidem post``), the runs of each experiment are
@@ -35,7 +35,7 @@ from . import study_seed
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = ("particle_size", "smoothing", "undercuts")
-SEED_BROKEN = {4.0: 0.7, 1.75: 2.3}   # % broken bonds, seed section 2.1 (Fig. S2)
+SEED_BROKEN = study_seed.SEED_BROKEN   # % broken bonds at 4 m and 1.75 m, seed section 2.1 (Fig. S2)
 
 
 def _rows(out: Path) -> list[dict]:
