@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from . import study_seed
+from .study_seed import cost_per_particle_step as _cost, fmt as _fmt, fmt_g as _fmt_g
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = ("particle_size", "smoothing", "undercuts")
@@ -81,11 +82,6 @@ def post_all(runs: Path, doc_dir: Path) -> dict:
     return out
 
 
-def _cost(s: dict) -> float:
-    """Microseconds per particle-step of a run (stepping wall time / (steps x particles))."""
-    return 1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1)
-
-
 def _bench_largest(column: str, threads: str | None = None) -> float | None:
     """``column`` of benchmarks/bench_step.py's largest block (default physics, optionally at one thread count)."""
     from glacier_setup.costs import step_rows
@@ -133,16 +129,6 @@ def seed_size_estimates(us_per_particle_step: float) -> list[dict]:
             out.append(dict(d=d, particles=n, dt_label=label, dt=dt, steps=steps, core_hours=core_h,
                             memory_GB=None if mem is None else n * mem / 2 ** 30))
     return out
-
-
-def _fmt_g(v):
-    return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
-
-
-def _fmt(v, nd=2):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "-"
-    return f"{v:.{nd}f}" if isinstance(v, float) else str(v)
 
 
 #: Readable names of the undercut scenarios (configs/sweeps/undercuts.toml), by run id.

@@ -84,7 +84,7 @@ def describe(run_dir: Path) -> dict | None:
         furthest_broken=float(front - xm[free].min()) if free.any() else None,
         median_broken_distance=float(np.median(front - xm[free])) if free.any() else None,
         ke_at_fracture=float(np.interp(t_f, ke_t, ke)),
-        us_per_particle_step=1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1),
+        us_per_particle_step=cost_per_particle_step(s),
         profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 300.0)),
     )
     return s
@@ -279,18 +279,29 @@ def _shown(path: Path) -> str:
         return f".../{Path(path).parent.name}/{Path(path).name}"
 
 
-def _f(v, nd=2, unit=""):
+def fmt(v, nd=2) -> str:
+    """A float with ``nd`` decimals, other values as they print, "-" for None or a non-finite float."""
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "-"
-    return f"{v:.{nd}f}{unit}"
+    return f"{v:.{nd}f}" if isinstance(v, float) else str(v)
+
+
+def fmt_g(v) -> str:
+    """Three significant digits, "-" for None or a non-finite value."""
+    return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
+
+
+def cost_per_particle_step(s: dict) -> float:
+    """Microseconds per particle-step of a run summary (stepping wall time / (steps x particles))."""
+    return 1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1)
 
 
 def _row(s: dict) -> str:
     return (f"| {s['scale']:g} | {s['d']:.2f} | {label(s).split(', ', 1)[1] if ', ' in label(s) else ''} | "
             f"{s['n_particles']} | {s['n_bonds']} | {s['broken_bonds']} | {s['broken_percent']:.3f} | "
-            f"{_f(s['front_per_100m'], 0)} | {_f(s['front_share'], 3)} | {_f(s['wall_per_100m'], 0)} | "
-            f"{s['crevasse_bonds']} | {_f(s['furthest_upstream_crevasse_from_front'], 0)} | "
-            f"{_f(s['furthest_broken'], 0)} |")
+            f"{fmt(s['front_per_100m'], 0)} | {fmt(s['front_share'], 3)} | {fmt(s['wall_per_100m'], 0)} | "
+            f"{s['crevasse_bonds']} | {fmt(s['furthest_upstream_crevasse_from_front'], 0)} | "
+            f"{fmt(s['furthest_broken'], 0)} |")
 
 
 TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) "
@@ -339,7 +350,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         vals = ", ".join(f"{s['broken_percent']:.3f}" for s in members)
         L += [f"Noise floor: {len(members)} runs at Scale 6 m whose fracture-phase step differs by 0.1 % "
               f"(`configs/sweeps/seed_noise.toml`) break {vals} % "
-              f"of the bonds: mean {_f(mean6, 3)} %, relative s.d. {_f(100 * noise_rel, 0)} %. Every fit below "
+              f"of the bonds: mean {fmt(mean6, 3)} %, relative s.d. {fmt(100 * noise_rel, 0)} %. Every fit below "
               "uses the larger of the residual standard error and this noise (a 1 s.d. relative noise s of each "
               "point gives se(b) = s / sqrt(sum (ln s_i - mean)^2)).", ""]
         for (rule, key), f in fits.items():
@@ -347,7 +358,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
                 "HiDEM v2.1.1 rule (eps + (0.05 m / L) max|dtheta_k| >= eps_c)"
             what = dict((m[0], m[1]) for m in MEASURES)[key]
             sig = f.sigmas_from(seed_exp)
-            L.append(f"* **{name}**, {what}: broken % ~ Scale^({f.exponent:.2f} +- {_f(f.se)}) over {f.n} sizes "
+            L.append(f"* **{name}**, {what}: broken % ~ Scale^({f.exponent:.2f} +- {fmt(f.se)}) over {f.n} sizes "
                      f"(1 s.e.); the seed's end points give Scale^{seed_exp:.2f}"
                      + (f", {sig:.1f} s.e. away." if math.isfinite(sig) else "."))
         for rule, _, name in RULES:
@@ -362,7 +373,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         if at4:
             s4 = at4[0]
             L += ["", f"At Scale 4 m the seed reports 0.7 % of its bonds broken on the whole Bowdoin front; here "
-                      f"{s4['broken_percent']:.2f} % of the strip's bonds, {_f(s4['front_share'], 2)} % of those "
+                      f"{s4['broken_percent']:.2f} % of the strip's bonds, {fmt(s4['front_share'], 2)} % of those "
                       f"within {FRONT:.0f} m of the front. A share of all bonds depends on how much unbroken ice the "
                       "domain holds upstream (the seed's domain reaches kilometres upstream of the front), so only "
                       "its trend with size, not its value, is comparable."]
@@ -387,14 +398,14 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
                    else "by more than twice the noise floor" if math.isfinite(lim) else "(no noise floor measured)")
         dens = (_front_bonds(big) / _front_bonds(s0)) if _front_bonds(s0) else math.nan
         L += [f"Doubling the domain changes the front zone's broken bonds per metre of front by x{per:.2f} and its "
-              f"broken share by x{near:.2f}: {verdict} ({_f(100 * noise_rel, 1)} % 1 s.d.). The two measures differ "
-              f"because the narrow strip holds fewer bonds per metre of front (x{_f(dens)} in the doubled strip: "
+              f"broken share by x{near:.2f}: {verdict} ({fmt(100 * noise_rel, 1)} % 1 s.d.). The two measures differ "
+              f"because the narrow strip holds fewer bonds per metre of front (x{fmt(dens)} in the doubled strip: "
               f"{s0['width'] / (s0['d'] * math.sqrt(3) / 2):.1f} rows of particles across {s0['width']:g} m, "
               "with the missing neighbours at its sides): the same crack length cuts fewer of them. "
-              f"Wall zone: {_f(s0['wall_per_100m'], 0)} against {_f(big['wall_per_100m'], 0)} broken bonds per 100 m "
-              f"of front. Furthest broken bond outside the wall zone {_f(s0['furthest_broken'], 0)} m against "
-              f"{_f(big['furthest_broken'], 0)} m from the front; median distance of the broken bonds "
-              f"{_f(s0['median_broken_distance'], 0)} m against {_f(big['median_broken_distance'], 0)} m. The share of "
+              f"Wall zone: {fmt(s0['wall_per_100m'], 0)} against {fmt(big['wall_per_100m'], 0)} broken bonds per 100 m "
+              f"of front. Furthest broken bond outside the wall zone {fmt(s0['furthest_broken'], 0)} m against "
+              f"{fmt(big['furthest_broken'], 0)} m from the front; median distance of the broken bonds "
+              f"{fmt(s0['median_broken_distance'], 0)} m against {fmt(big['median_broken_distance'], 0)} m. The share of "
               f"all bonds falls from {s0['broken_percent']:.3f} % to {big['broken_percent']:.3f} % because the doubled "
               "strip adds unbroken ice upstream.", ""]
         far0, far1 = s0["furthest_broken"], big["furthest_broken"]
@@ -421,7 +432,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
         for s in rows:
             L.append(f"| {label(s)} | {s['n_particles']} | {s['n_bonds']} | {s['broken_percent']:.3f} | "
                      f"{s['crevasse_bonds']} | {s['ke_at_fracture']:.3g} | "
-                     f"{_g(s['kinetic_energy_drop_by_fracture'])} | "
+                     f"{fmt_g(s['kinetic_energy_drop_by_fracture'])} | "
                      f"{s['n_steps']} | {s['wall_time_s']:.0f} |")
         L.append("")
         figs = _compare(rows, runs, doc_dir, "variants4")
@@ -443,9 +454,9 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               "|---|---|---|---|---|---|---|---|---|"]
         for s in rows:
             L.append(f"| {s['undercut']} | {s['n_particles']} | {s['broken_percent']:.3f} | "
-                     f"{_f(s['front_per_100m'], 0)} | {_f(s['wall_per_100m'], 0)} | {s['crevasse_bonds']} | "
+                     f"{fmt(s['front_per_100m'], 0)} | {fmt(s['wall_per_100m'], 0)} | {s['crevasse_bonds']} | "
                      f"{_strain(s)} | "
-                     f"{_f(s['furthest_upstream_crevasse_from_front'], 0)} | {_f(s['furthest_broken'], 0)} |")
+                     f"{fmt(s['furthest_upstream_crevasse_from_front'], 0)} | {fmt(s['furthest_broken'], 0)} |")
         L.append("")
         plot_profiles(rows, [s["undercut"] for s in rows], doc_dir / "seed_undercut_profile.png",
                       "Scale 4 m: where the bonds break")
@@ -484,10 +495,6 @@ def _front_bonds(s: dict) -> float:
     return 100.0 * s["front_per_100m"] / s["front_share"] if s.get("front_share") else math.nan
 
 
-def _g(v):
-    return "-" if v is None or not math.isfinite(v) else f"{v:.3g}"
-
-
 def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -> list[str]:
     """What is and is not reproduced, from the numbers above."""
     L = ["### What is and is not reproduced", ""]
@@ -503,8 +510,8 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
                 trend = "more broken bonds at smaller sizes" if f.exponent < 0 else "fewer broken bonds at smaller sizes"
             seed = ("consistent with the seed's exponent" if math.isfinite(sig) and sig <= 2 else
                     "not the seed's trend" if math.isfinite(sig) else "no error estimate")
-            L.append(f"* {name}, {what}: Scale^({f.exponent:.2f} +- {_f(f.se)}) over Scale {min(f_x(data, rule)):g}-"
-                     f"{max(f_x(data, rule)):g} m: {trend}; {seed} (Scale^{seed_exp:.2f}, {_f(sig, 1)} s.e.).")
+            L.append(f"* {name}, {what}: Scale^({f.exponent:.2f} +- {fmt(f.se)}) over Scale {min(f_x(data, rule)):g}-"
+                     f"{max(f_x(data, rule)):g} m: {trend}; {seed} (Scale^{seed_exp:.2f}, {fmt(sig, 1)} s.e.).")
     und = [s for s in data.get("seed_undercuts", {}).get("runs", [])
            if not s["undercut"].startswith("waterline") and s["undercut"] != "no undercut"]
     if und:
@@ -554,7 +561,7 @@ def undercut_verdict(rows: list[dict], noise_rel: float, far_lim: float = math.i
         far = s["furthest_broken"]
         if not b["front_per_100m"]:
             what = ("breaks bonds where the strip without an undercut breaks none "
-                    f"({_f(s['front_per_100m'], 0)} per 100 m of front in the front zone)"
+                    f"({fmt(s['front_per_100m'], 0)} per 100 m of front in the front zone)"
                     if s["front_per_100m"] else "breaks no bond either")
         else:
             ratio = s["front_per_100m"] / b["front_per_100m"]
