@@ -197,6 +197,28 @@ def test_sweep_progress_line_counts_and_estimates(tmp_path, make_config):
     assert "1 done, 1 running, 1 failed, 2 waiting" in line and "ETA 1 min 40 s" in line
 
 
+def test_sweep_progress_eta_ignores_work_done_before_the_sweep(tmp_path, make_config):
+    """A resumed sweep: runs completed earlier and the resumed checkpoint's part took none of the elapsed time,
+    so the ETA comes only from the work done since the start."""
+    from postprocess.runfolder import write_manifest
+    from yade_scripts.sweep import progress_line, work_fraction
+
+    cfg = make_config("run.duration=10")
+    d = tmp_path / "a"
+    d.mkdir()
+    (d / "config.resolved.toml").write_text(cfg.to_toml())
+    write_manifest(d, dict(status="running", simulated_time=9.0, completed=False))
+    assert work_fraction(d) == pytest.approx(0.9)
+    assert work_fraction(tmp_path / "nothing") == 0.0
+    # 4 runs done before the sweep, a resumed at 8 s of 10: 4.8 of 5 at the start; after 60 s it is at 9 s,
+    # so 0.1 run per minute and 0.1 run left -> 1 min (without the baseline the ETA would be ~1 s)
+    line = progress_line("s", [dict(run_id="a")], tmp_path, total=5, failed=0, elapsed=60.0, work_at_start=4.8)
+    assert "4 done, 1 running, 0 failed, 0 waiting" in line and "ETA 1 min 00 s" in line
+    # nothing done yet since the start: no estimate rather than a wrong one
+    line = progress_line("s", [dict(run_id="a")], tmp_path, total=5, failed=0, elapsed=5.0, work_at_start=4.9)
+    assert line.endswith("ETA ?")
+
+
 def test_local_sweep_cluster_listens_on_loopback_only():
     """The in-process cluster of ``hidem sweep`` opens no socket beyond 127.0.0.1 (Dask starts HTTP
     servers even without a dashboard; left to itself it binds 0.0.0.0:8787), and runs a task."""

@@ -340,12 +340,30 @@ def yade_batch_table(sweep: dict, points: list[dict], out_dir: Path) -> str:
 PROGRESS_EVERY = 60.0
 
 
-def progress_line(name: str, pending: list[dict], out: Path, total: int, failed: int, elapsed: float) -> str:
+def work_fraction(run_dir: Path) -> float:
+    """How much of one run is done, 0..1: 1 if completed, else its manifest's ``simulated_time`` over
+    ``run.duration`` (0 without a readable manifest)."""
+    from postprocess.runfolder import RunFolder
+
+    folder = RunFolder(run_dir)
+    try:
+        if folder.completed:
+            return 1.0
+        return min(1.0, float(folder.manifest.get("simulated_time", 0.0)) / float(folder.config.run.duration))
+    except (ValueError, OSError):
+        return 0.0
+
+
+def progress_line(name: str, pending: list[dict], out: Path, total: int, failed: int, elapsed: float,
+                  work_at_start: float = 0.0) -> str:
     """One line of sweep progress: done / running / failed / waiting and an ETA.
 
     Running runs are those whose manifest says "running"; their simulated time (manifest
-    ``simulated_time`` against ``run.duration``) gives the fraction done of each. ETA = elapsed x
-    (work left / work done), counting a finished run as 1 and a running one as its fraction.
+    ``simulated_time`` against ``run.duration``) gives the fraction done of each. Work counts a
+    finished run as 1 and a running one as its fraction; ``work_at_start`` is the work that was
+    already done when this sweep started (runs completed earlier, checkpoints resumed), which took
+    none of ``elapsed``. ETA = elapsed x (work left) / (work done since the start); "?" until some
+    work has been done.
     """
     from postprocess.runfolder import RunFolder
 
@@ -353,15 +371,15 @@ def progress_line(name: str, pending: list[dict], out: Path, total: int, failed:
     for p in pending:
         folder = RunFolder(out / p["run_id"])
         try:
-            m = folder.manifest
-            if m.get("status") == "running":
+            if folder.manifest.get("status") == "running":
                 running += 1
-                frac += min(1.0, float(m.get("simulated_time", 0.0)) / float(folder.config.run.duration))
+                frac += work_fraction(out / p["run_id"])
         except (ValueError, OSError):
             continue
     done = total - len(pending)
     work = done + frac
-    eta = elapsed * (total - work) / work if work > 0 else float("nan")
+    since = work - work_at_start
+    eta = elapsed * (total - work) / since if since > 1e-9 else float("nan")
     from .runner import format_duration
 
     return (f"sweep {name}: {done - failed} done, {running} running, {failed} failed, "
@@ -428,7 +446,11 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
                               str(PROJECT_ROOT), str(sweep["from_dir"]) if sweep["from_dir"] else None,
                               key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
             futures[f] = p
-        pending, t_start, done_walls = set(futures), time.time(), []
+        # work already done (completed runs, checkpoints to resume): it takes none of this sweep's time
+        work_at_start = sum(work_fraction(out / p["run_id"]) for p in points
+                            if _status(out / p["run_id"]) in ("completed", "resumable")
+                            and _same_config(str(cfg_dir / f"{p['run_id']}.toml"), out / p["run_id"]))
+        pending, t_start = set(futures), time.time()
         while pending:
             try:
                 finished, pending = wait(pending, timeout=PROGRESS_EVERY, return_when="FIRST_COMPLETED")
@@ -444,11 +466,10 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
                 write_summary(out, list(rows.values()))
                 if res.get("status") != "completed":
                     failed += 1
-                done_walls.append(time.time() - t_start)
                 print(f"  {p['run_id']}: {res.get('status')}" + (f" ({res['error']})" if res.get("error") else ""),
                       file=sys.stderr)
             print(progress_line(sweep["name"], [futures[f] for f in pending], out, len(points), failed,
-                                time.time() - t_start), file=sys.stderr, flush=True)
+                                time.time() - t_start, work_at_start), file=sys.stderr, flush=True)
     except KeyboardInterrupt:
         print("sweep interrupted: runs in progress write checkpoints; call hidem sweep again to resume",
               file=sys.stderr)
