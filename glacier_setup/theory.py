@@ -98,7 +98,18 @@ def hidem_toughness(beam_modulus: float, eps_c: float, diameter: float, young: f
     return math.sqrt(young * 0.76 * beam_modulus * eps_c ** 2 * diameter)
 
 
+def overhang_root_stress(length: float, thickness: float, rho: float, g: float) -> float:
+    """Largest bending stress (Pa) at the root of an overhang: a cantilever of length L (m) and thickness h (m)
+    under its own weight rho g h per unit area of plan (Euler-Bernoulli).
+
+    The root moment per unit width is exact from statics, M = rho g h L^2 / 2; the linear stress profile gives
+    sigma = 6 M / h^2 = 3 rho g L^2 / h at the top (tension) and bottom (compression) faces. For a deep
+    overhang (L / h of order 1) the profile is not linear and this is an estimate.
+    """
+    return 3.0 * rho * g * length ** 2 / thickness
+
+
 def critical_overhang(strength: float, thickness: float, rho: float, g: float) -> float:
-    """Longest self-supporting overhang sqrt(sigma_c h / (3 rho g)) (m): root stress 3 rho g L^2 / h of a
-    cantilever under its own weight (Euler-Bernoulli) equal to sigma_c."""
+    """Longest self-supporting overhang sqrt(sigma_c h / (3 rho g)) (m): the root stress
+    :func:`overhang_root_stress` equal to sigma_c."""
     return math.sqrt(strength * thickness / (3 * rho * g))

@@ -326,3 +326,18 @@ def test_relative_rotation_never_exceeds_the_sum_of_the_particles_own_rotations(
     bound = own[pairs[:, 0]] + own[pairs[:, 1]]
     for measure in ("angle", "max_component"):
         assert np.all(ph.relative_rotation(q, pairs, measure) <= bound + 1e-12)
+
+
+def test_overhang_root_stress_is_the_cantilever_formula_and_the_critical_length_its_inverse():
+    """An overhang L long and h thick under its own weight: M = rho g h L^2 / 2 per unit width (statics) and
+    sigma = 6 M / h^2 = 3 rho g L^2 / h; the waterline notch of the study (L = 30 m, h = 20 m, rho = 930 kg/m^3)
+    gives 1.232 MPa (1.2316e6 Pa). The critical length sqrt(sigma_c h / (3 rho g)) loads the root to exactly sigma_c."""
+    from glacier_setup import theory
+
+    rho, g, L, h = 930.0, 9.81, 30.0, 20.0
+    M = rho * g * h * L ** 2 / 2
+    assert theory.overhang_root_stress(L, h, rho, g) == pytest.approx(6 * M / h ** 2, rel=1e-12)
+    assert theory.overhang_root_stress(L, h, rho, g) == pytest.approx(1.2316e6, rel=1e-4)
+    Lc = theory.critical_overhang(3e5, h, rho, g)
+    assert Lc == pytest.approx(math.sqrt(3e5 * h / (3 * rho * g)), rel=1e-12) == pytest.approx(14.806, abs=1e-3)
+    assert theory.overhang_root_stress(Lc, h, rho, g) == pytest.approx(3e5, rel=1e-12)

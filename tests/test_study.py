@@ -19,6 +19,8 @@ def fake(scale, broken_percent, rule="seed", length=200.0, width=30.0, lattice="
                 front_share=near, wall_per_100m=0.0,
                 crevasse_bonds=10, furthest_upstream_crevasse_from_front=furthest, furthest_broken=furthest,
                 median_broken_distance=0.5 * furthest, max_strain_above_sea_level=1e-3,
+                settled_strain=3.0 if undercut.startswith("waterline") else 0.2, settled_over=5, eps_c=3e-4,
+                overhang=(30.0, 20.0) if undercut.startswith("waterline") else None, rho=930.0, g=9.81, young=1e9,
                 kinetic_energy_drop_by_fracture=1e3, ke_at_fracture=1e5, wall_time_s=600.0, n_steps=9000, dt=1e-3,
                 us_per_particle_step=3.3, profile=(c, np.exp(-c / 30.0)))
 
@@ -53,6 +55,9 @@ def test_seed_section_reports_the_fitted_trend_noise_domain_check_and_undercut_v
     assert "Undercuts at Scale 4 m: bonds broke in front-wide undercut 40 m x 60 m (0.600 %)." in text
     assert "Not finished when this was written: 1 run of `seed_noise`" in text
     assert "| Scale (m) | d (m) |" in text
+    # the notch as an overhang: 3 rho g L^2 / h = 1.23 MPa against HCP's E eps_c = 0.30 MPa (x4.1)
+    assert "3 rho g L^2 / h = 1.23 MPa" in text and "HCP: strength 0.30 MPa" in text
+    assert "longest overhang that holds is 14.8 m" in text and "sigma / sigma_f = 4.1 eps_c" in text
     for fig in ("seed_size_trend.png", "seed_domain_profile.png", "seed_undercut_profile.png"):
         assert (tmp_path / "study" / fig).stat().st_size > 10_000
 
@@ -69,3 +74,16 @@ def test_each_study_part_keeps_the_other_parts_sections(tmp_path):
     study.write_doc(doc, {}, tmp_path / "study")          # the coarse part, with no coarse runs at hand
     out = doc.read_text()
     assert "second" in out and out.count(ss.MARK_BEGIN) == 1 and "## Comparison with the seed" in out
+
+
+def test_verdict_names_a_trend_in_the_seeds_direction_but_steeper():
+    """Broken % ~ Scale^-2.2 with 2 % noise (se = 0.02 / sqrt(sum (ln s - mean)^2) = 0.07): significant, the
+    seed's sign, 11 s.e. from its -1.44."""
+    import math
+
+    law = {s: 0.7 * (s / 4.0) ** -2.2 for s in (6.0, 5.0, 4.0)}
+    data = dict(seed_sizes=dict(pending=0, runs=[fake(s, b, rule="hidem_v2") for s, b in law.items()]))
+    seed_exp = math.log(2.3 / 0.7) / math.log(1.75 / 4.0)
+    text = "\n".join(ss.verdict_section(data, ss.size_fits(data, 0.02), seed_exp, 0.02))
+    assert ("HiDEM v2.1.1 rule, all bonds (the seed's measure): Scale^(-2.20 +- 0.07) over Scale 4-6 m: more broken "
+            "bonds at smaller sizes; the seed's direction with a steeper exponent than the seed's") in text

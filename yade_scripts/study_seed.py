@@ -1,9 +1,9 @@
-"""The seed's particle sizes (HiDEM's Scale 6, 5, 4 m): size trend, domain check, lattice, settling, undercuts.
+"""The seed's particle sizes (HiDEM's Scale 6, 5, 4, 3.5 m): size trend, domain check, lattice, settling, undercuts.
 
 Part of ``make study`` (``python -m yade_scripts.study --part seed``). Sweeps (configs/sweeps/):
 
 * ``seed_sizes``: the reduced strip (configs/study/seed_strip.toml, 200 m x 30 m with symmetry sides,
-  the demo's waterline notch) at Scale 6, 5 and 4 m with the breakage rule as the seed writes it and
+  the demo's waterline notch) at Scale 6, 5, 4 and 3.5 m with the breakage rule as the seed writes it and
   as HiDEM v2.1.1 codes it, and Scale 6 m on a strip twice as long and twice as wide (the domain check);
 * ``seed_noise``: two more Scale 6 m runs whose step differs by 0.1 % (the noise floor);
 * ``seed_undercuts``: at Scale 4 m, no undercut, a front-wide submarine undercut and a plume undercut
@@ -65,6 +65,17 @@ def describe(run_dir: Path) -> dict | None:
         broken = np.asarray(rd.frame(-1)["bond_broken"], bool)
         front = float(rd.attrs.get("front_x", np.nan))
         series = rd.series()
+        times = rd.frame_times()
+        settled = rd.frame(int(np.flatnonzero(times <= cfg.fracture.after_time + 1e-9)[-1])) \
+            if np.any(times <= cfg.fracture.after_time + 1e-9) else None
+    eps_c = cfg.fracture.strain_threshold
+    if settled is not None:   # the last frame of the settling phase: every bond is still intact
+        sea = cfg.water.sea_level
+        up = mt.crevasse_bonds(settled["position"], pairs, settled["bond_strain"], sea, -np.inf, cfg.water.enabled)
+        settled_max = float(np.max(settled["bond_strain"][up], initial=0.0)) / eps_c
+        settled_over = int(np.sum(settled["bond_strain"] >= eps_c))
+    else:
+        settled_max, settled_over = None, None
     width = cfg.scene.width
     xm = 0.5 * (x0[pairs[:, 0], 0] + x0[pairs[:, 1], 0])
     # the wall zone: where the held upstream band meets the free ice (a boundary of the cropped domain)
@@ -84,10 +95,53 @@ def describe(run_dir: Path) -> dict | None:
         furthest_broken=float(front - xm[free].min()) if free.any() else None,
         median_broken_distance=float(np.median(front - xm[free])) if free.any() else None,
         ke_at_fracture=float(np.interp(t_f, ke_t, ke)),
+        settled_strain=settled_max, settled_over=settled_over, eps_c=eps_c,
+        overhang=_overhang(cfg), rho=cfg.ice.density, g=cfg.gravity.g, young=cfg.ice.young,
         us_per_particle_step=cost_per_particle_step(s),
         profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 300.0)),
     )
     return s
+
+
+def _overhang(cfg) -> tuple[float, float] | None:
+    """(length, thickness) in m of the ice left above a box-shaped waterline notch (a cantilever), or None."""
+    u, t = cfg.undercut, cfg.terminus
+    if cfg.scene.kind != "terminus" or not (u.front_depth > 0 and u.front_base > 0 and u.shape == "box"):
+        return None
+    h = t.front_thickness - u.front_base - u.front_height
+    return (u.front_depth, h) if h > 0 else None
+
+
+def notch_mechanics(rows: list[dict]) -> list[str]:
+    """Why the waterline notch breaks: the ice above it is an overhang whose root stress (closed form,
+    glacier_setup.theory.overhang_root_stress) is compared with each lattice's tensile strength along the flow
+    (theory.lattice_failure_stress) and with the largest bond strain of the settled runs."""
+    from glacier_setup import theory
+
+    rows = [s for s in rows if s.get("overhang") and s.get("settled_strain") is not None]
+    if not rows:
+        return []
+    s0 = rows[0]
+    L, h = s0["overhang"]
+    rho, g, E, eps_c = s0["rho"], s0["g"], s0["young"], s0["eps_c"]
+    sigma = theory.overhang_root_stress(L, h, rho, g)
+    parts = []
+    for lat in sorted({s["lattice"] for s in rows}):
+        sf = theory.lattice_failure_stress(E, eps_c, lat)
+        got = ", ".join(f"{s['settled_strain']:.2f} (Scale {s['scale']:g} m"
+                        + (f", {s['settle']} settling)" if s["settle"] != "fast" else ")")
+                        for s in rows if s["lattice"] == lat)
+        parts.append(f"{lat.upper()}: strength {sf / 1e6:.2f} MPa, so the longest overhang that holds is "
+                     f"{theory.critical_overhang(sf, h, rho, g):.1f} m and the largest bond strain expected at the root "
+                     f"is sigma / sigma_f = {sigma / sf:.1f} eps_c; the settled runs show {got} eps_c")
+    return [f"**Why the waterline notch breaks.** The ice above the notch is an overhang L = {L:g} m long and "
+            f"h = {h:g} m thick under its own weight: its root carries the bending stress 3 rho g L^2 / h = "
+            f"{sigma / 1e6:.2f} MPa (statics gives the moment; Euler-Bernoulli the linear stress profile, an estimate "
+            f"for L / h = {L / h:.1f}), tension at the top surface along the flow. A perfect lattice fails in tension "
+            "along the flow at sigma_f = E eps_c / max(n_x^2 - nu_xy n_y^2 - nu_xz n_z^2) over its bond directions "
+            "(glacier_setup.theory.lattice_failure_stress). " + "; ".join(parts) + ". These strains come before "
+            "fracture is switched on: the bonds above eps_c then break in the first steps of the fracture phase, and "
+            "the root's stress does not depend on the particle size.", ""]
 
 
 def _undercut_name(cfg) -> str:
@@ -100,7 +154,8 @@ def _undercut_name(cfg) -> str:
     if u.plume_y:
         parts.append(f"plume {u.plume_width:g} m wide, {u.plume_depth:g} m x {u.plume_height:g} m at y = "
                      + ", ".join(f"{y:g}" for y in u.plume_y) + " m")
-    return " + ".join(parts) or "no undercut"
+    wedge = " (wedge)" if u.shape == "wedge" else ""
+    return " + ".join(p + wedge for p in parts) or "no undercut"
 
 
 def collect(runs: Path) -> dict:
@@ -301,15 +356,18 @@ def _row(s: dict) -> str:
             f"{s['n_particles']} | {s['n_bonds']} | {s['broken_bonds']} | {s['broken_percent']:.3f} | "
             f"{fmt(s['front_per_100m'], 0)} | {fmt(s['front_share'], 3)} | {fmt(s['wall_per_100m'], 0)} | "
             f"{s['crevasse_bonds']} | {fmt(s['furthest_upstream_crevasse_from_front'], 0)} | "
-            f"{fmt(s['furthest_broken'], 0)} |")
+            f"{fmt(s['furthest_broken'], 0)} | {fmt(s['settled_strain'])} ({fmt(s['settled_over'])}) |")
 
 
 TABLE_HEAD = ["| Scale (m) | d (m) | run | particles | bonds | broken bonds | broken (%) "
               "| front zone: broken per 100 m of front | front zone: broken (%) | wall zone: broken per 100 m of front "
               "| crevasse bonds (strain > 0.01) | furthest crevasse from the front (m) "
-              "| furthest broken bond from the front, wall zone excluded (m) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-ZONES = (f"*Front zone*: the bonds within {FRONT:.0f} m of the front (initial midpoints). *Wall zone*: the held "
+              "| furthest broken bond from the front, wall zone excluded (m) "
+              "| end of settling: largest strain above sea level (eps_c) (bonds at or above eps_c) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+ZONES = (f"*Front zone*: the bonds within {FRONT:.0f} m of the front (initial midpoints). *End of settling*: the "
+         "last frame before fracture is switched on, when every bond is still intact; bonds at or above eps_c then "
+         "break in the first steps of the fracture phase. *Wall zone*: the held "
          f"upstream band and the {WALL:.0f} m of free ice downstream of it, where the cropped domain's boundary "
          "concentrates stress (its breaks are an artefact of the cropping and are counted apart). Broken per 100 m of "
          "front: broken bonds divided by the strip's width, so strips of different widths compare. *Broken (%)*: "
@@ -322,7 +380,10 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
     rel = doc_dir.name
     n_done = sum(len(v["runs"]) for v in data.values())
     n_pending = sum(v["pending"] for v in data.values())
-    L = [MARK_BEGIN, "## The seed's particle sizes: HiDEM's Scale 6, 5 and 4 m", "",
+    ran = sorted({s["scale"] for r in ("seed", "hidem_v2") for s in size_series(data, r)}, reverse=True) \
+        or [6.0, 5.0, 4.0]
+    L = [MARK_BEGIN, "## The seed's particle sizes: HiDEM's Scale " + ", ".join(f"{x:g}" for x in ran[:-1])
+         + (" and " if len(ran) > 1 else "") + f"{ran[-1]:g} m", "",
          f"Generated by `make study-seed` (`python -m yade_scripts.study --part seed`) on "
          f"{datetime.now(timezone.utc).date()} from the runs in `{_shown(runs)}`.", "",
          "Sizes in the seed's convention, HiDEM's Scale s (one particle per s^3; sphere diameter d = 2^(1/6) s = "
@@ -427,14 +488,15 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               "The size trend's Scale 4 m run (HCP, fast settling) against HiDEM's FCC lattice and against "
               "physical settling (the run's own step and viscous damping from t = 0, as HiDEM; its settle-ratio "
               "guard was off so that the energy left at 10 s is reported).", "",
-              "| run | particles | bonds | broken (%) | crevasse bonds | KE at 10 s (J) | KE peak / KE at 10 s | steps | wall time (s) |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| run | particles | bonds | broken (%) | crevasse bonds | end of settling: largest strain above sea level (eps_c) | KE at 10 s (J) | KE peak / KE at 10 s | steps | wall time (s) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
         for s in rows:
             L.append(f"| {label(s)} | {s['n_particles']} | {s['n_bonds']} | {s['broken_percent']:.3f} | "
-                     f"{s['crevasse_bonds']} | {s['ke_at_fracture']:.3g} | "
+                     f"{s['crevasse_bonds']} | {fmt(s['settled_strain'])} | {s['ke_at_fracture']:.3g} | "
                      f"{fmt_g(s['kinetic_energy_drop_by_fracture'])} | "
                      f"{s['n_steps']} | {s['wall_time_s']:.0f} |")
         L.append("")
+        L += notch_mechanics(size_series(data, "seed") + [s for s in rows if s not in s4])
         figs = _compare(rows, runs, doc_dir, "variants4")
         L += [f"![{f}]({rel}/{f})\n" for f in figs]
     # ------------------------------------------------------------ undercuts at 4 m
@@ -450,12 +512,12 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
               "along the front (half of the strip's front is undercut; a strip wide enough for two separate "
               "plumes, 120 m, would cost four times as much, about 2 h per run here). The size trend's Scale 4 m "
               "run with the waterline notch is the last row.", "",
-              "| scenario | particles | broken (%) | front zone: broken per 100 m of front | wall zone: broken per 100 m of front | crevasse bonds | largest strain above sea level (eps_c) | furthest crevasse from the front (m) | furthest broken bond from the front, wall zone excluded (m) |",
+              "| scenario | particles | broken (%) | front zone: broken per 100 m of front | wall zone: broken per 100 m of front | crevasse bonds | end of settling: largest strain above sea level (eps_c) | furthest crevasse from the front (m) | furthest broken bond from the front, wall zone excluded (m) |",
               "|---|---|---|---|---|---|---|---|---|"]
         for s in rows:
             L.append(f"| {s['undercut']} | {s['n_particles']} | {s['broken_percent']:.3f} | "
                      f"{fmt(s['front_per_100m'], 0)} | {fmt(s['wall_per_100m'], 0)} | {s['crevasse_bonds']} | "
-                     f"{_strain(s)} | "
+                     f"{fmt(s['settled_strain'])} | "
                      f"{fmt(s['furthest_upstream_crevasse_from_front'], 0)} | {fmt(s['furthest_broken'], 0)} |")
         L.append("")
         plot_profiles(rows, [s["undercut"] for s in rows], doc_dir / "seed_undercut_profile.png",
@@ -484,12 +546,6 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
     return L
 
 
-def _strain(s: dict) -> str:
-    """Largest bond strain above sea level in units of eps_c, while no bond has broken (broken pieces drift apart and
-    their strain means nothing)."""
-    return "bonds broke" if s["broken_bonds"] else f"{s['max_strain_above_sea_level'] / EPS_C:.2f}"
-
-
 def _front_bonds(s: dict) -> float:
     """Bonds in the front zone per 100 m of front (from its broken count and share)."""
     return 100.0 * s["front_per_100m"] / s["front_share"] if s.get("front_share") else math.nan
@@ -508,10 +564,25 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
                 trend = "no significant trend with size"
             else:
                 trend = "more broken bonds at smaller sizes" if f.exponent < 0 else "fewer broken bonds at smaller sizes"
-            seed = ("consistent with the seed's exponent" if math.isfinite(sig) and sig <= 2 else
-                    "not the seed's trend" if math.isfinite(sig) else "no error estimate")
+            significant = math.isfinite(f.se) and abs(f.exponent) > 2 * f.se
+            if not math.isfinite(sig):
+                seed = "no error estimate"
+            elif sig <= 2:
+                seed = "consistent with the seed's exponent"
+            elif significant and f.exponent * seed_exp > 0:
+                seed = ("the seed's direction with a " + ("steeper" if abs(f.exponent) > abs(seed_exp) else "shallower")
+                        + " exponent than the seed's")
+            else:
+                seed = "not the seed's trend"
             L.append(f"* {name}, {what}: Scale^({f.exponent:.2f} +- {fmt(f.se)}) over Scale {min(f_x(data, rule)):g}-"
                      f"{max(f_x(data, rule)):g} m: {trend}; {seed} (Scale^{seed_exp:.2f}, {fmt(sig, 1)} s.e.).")
+    hv = size_series(data, "hidem_v2")
+    if hv:
+        w = ", ".join(f"{0.05 / s['d']:.4f} rad^-1 at Scale {s['scale']:g} m" for s in hv)
+        L.append(f"* HiDEM v2.1.1's bending weight is 0.05 m / L with L the bond length (the sphere diameter): {w} "
+                 f"(and {0.05 / (1.75 * 2 ** (1 / 6)):.4f} at the seed's 1.75 m), against the seed's fixed 0.05 rad^-1. "
+                 "Its size trend therefore mixes the size effect with a rule that tightens as the particles shrink; "
+                 "the seed's words, with a fixed weight, are the test of the size effect alone.")
     und = [s for s in data.get("seed_undercuts", {}).get("runs", [])
            if not s["undercut"].startswith("waterline") and s["undercut"] != "no undercut"]
     if und:
