@@ -541,7 +541,8 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
                 L.append(f"| {name} | {label(s)} | "
                          f"{s['scale']:g} | {s['d']:.2f} | {s['n_particles']} | {s['n_steps']} | {s['dt']:.3g} | "
                          f"{s['wall_time_s']:.0f} | {s['us_per_particle_step']:.2f} |")
-        L.append("")
+        total = sum(s["wall_time_s"] for s in every)
+        L += ["", f"All {len(every)} runs: {total / 3600:.1f} core-hours of time stepping.", ""]
     L += [MARK_END, ""]
     return L
 
