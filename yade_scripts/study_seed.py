@@ -496,6 +496,18 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
                      f"{fmt_g(s['kinetic_energy_drop_by_fracture'])} | "
                      f"{s['n_steps']} | {s['wall_time_s']:.0f} |")
         L.append("")
+        base = s4[0]
+        lim = 2 * noise_rel if math.isfinite(noise_rel) else math.nan
+        said = []
+        for s in rows[1:]:
+            r = s["broken_percent"] / base["broken_percent"] if base["broken_percent"] else math.nan
+            beyond = ("beyond" if abs(r - 1) > lim else "within") + " twice the noise floor" \
+                if math.isfinite(lim) and math.isfinite(r) else "(no noise floor measured)"
+            said.append(f"{label(s).split(', ')[-1]} breaks x{fmt(r)} the bonds of the HCP, fast-settled run ({beyond})")
+        if said:
+            L += ["At Scale 4 m " + "; ".join(said) + ": the lattice (HCP in the seed's words, FCC in HiDEM's code) "
+                  "and the settling (fast here, physical in HiDEM) each change the broken share, so a size trend is "
+                  "only comparable with both held fixed (HCP and fast settling in the trend above).", ""]
         L += notch_mechanics(size_series(data, "seed") + [s for s in rows if s not in s4])
         figs = _compare(rows, runs, doc_dir, "variants4")
         L += [f"![{f}]({rel}/{f})\n" for f in figs]
