@@ -59,7 +59,8 @@ def test_seed_section_reports_the_fitted_trend_noise_domain_check_and_undercut_v
     assert "3 rho g L^2 / h = 1.23 MPa" in text and "HCP: strength 0.30 MPa" in text
     assert "longest overhang that holds is 14.8 m" in text and "sigma / sigma_f = 4.1 eps_c" in text
     assert "All 12 runs: 2.0 core-hours of time stepping." in text       # 12 x 600 s
-    assert "At Scale 4 m FCC breaks x1.00 the bonds of the HCP, fast-settled run (within twice the noise floor)" in text
+    assert ("At Scale 4 m FCC breaks x1.00 the bonds of the HCP, fast-settled run (within twice the noise floor; "
+            "front zone x1.00)") in text
     for fig in ("seed_size_trend.png", "seed_domain_profile.png", "seed_undercut_profile.png"):
         assert (tmp_path / "study" / fig).stat().st_size > 10_000
 

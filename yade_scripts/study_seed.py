@@ -503,7 +503,9 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
             r = s["broken_percent"] / base["broken_percent"] if base["broken_percent"] else math.nan
             beyond = ("beyond" if abs(r - 1) > lim else "within") + " twice the noise floor" \
                 if math.isfinite(lim) and math.isfinite(r) else "(no noise floor measured)"
-            said.append(f"{label(s).split(', ')[-1]} breaks x{fmt(r)} the bonds of the HCP, fast-settled run ({beyond})")
+            rf = s["front_per_100m"] / base["front_per_100m"] if base["front_per_100m"] else math.nan
+            said.append(f"{label(s).split(', ')[-1]} breaks x{fmt(r)} the bonds of the HCP, fast-settled run ({beyond}; "
+                        f"front zone x{fmt(rf)})")
         if said:
             L += ["At Scale 4 m " + "; ".join(said) + ": the lattice (HCP in the seed's words, FCC in HiDEM's code) "
                   "and the settling (fast here, physical in HiDEM) each change the broken share, so a size trend is "
