@@ -28,7 +28,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = {"seed_sizes": "sizes", "seed_noise": "noise", "seed_undercuts": "undercuts"}   # sweep -> RUNS/<folder>
 SEED_BROKEN = {4.0: 0.7, 1.75: 2.3}   # % broken bonds at HiDEM Scale 4 m and 1.75 m, seed section 2.1 (Fig. S2)
-EPS_C = 3.0e-4                        # the seed's critical strain (Table S1), for strain ratios
 FRONT = 100.0                         # m, the front zone: bonds within this distance of the front
 WALL = 50.0                           # m, the wall zone: the held upstream band and this much ice downstream of it
 MARK_BEGIN, MARK_END = "<!-- BEGIN seed-sizes (generated) -->", "<!-- END seed-sizes -->"
@@ -596,7 +595,7 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
         w = ", ".join(f"{0.05 / s['d']:.4f} rad^-1 at Scale {s['scale']:g} m" for s in hv)
         L.append(f"* HiDEM v2.1.1's bending weight is 0.05 m / L with L the bond length (the sphere diameter): {w} "
                  f"(and {0.05 / (1.75 * 2 ** (1 / 6)):.4f} at the seed's 1.75 m), against the seed's fixed 0.05 rad^-1. "
-                 "Its size trend therefore mixes the size effect with a rule that tightens as the particles shrink; "
+                 "Its size trend therefore mixes the size effect with a bending weight that grows as the particles shrink; "
                  "the seed's words, with a fixed weight, are the test of the size effect alone.")
     und = [s for s in data.get("seed_undercuts", {}).get("runs", [])
            if not s["undercut"].startswith("waterline") and s["undercut"] != "no undercut"]
