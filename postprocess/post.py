@@ -119,11 +119,22 @@ def surface_velocity(rd: RunData, window: float = 1.0):
 # figures
 # --------------------------------------------------------------------------
 
+def legend_columns(labels: list[str], width_in: float, most: int = 4) -> int:
+    """Columns for a legend above the axes that fits in ``width_in`` inches of 8-point text (about 14
+    characters per inch, plus a handle of ~4 characters per entry): at most ``most``, at least 1."""
+    if not labels:
+        return 1
+    col = max(len(t) for t in labels) + 6
+    return max(1, min(most, len(labels), int(14.0 * width_in // col)))
+
+
 def _legend_above(ax):
-    """The legend in one row just above the axes (between them and the title): it never hides data."""
+    """The legend just above the axes (between them and the title), in as many columns as fit: it never
+    hides data and never pushes the axes aside."""
     h, lab = ax.get_legend_handles_labels()
     if h:
-        ax.legend(h, lab, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=min(len(h), 3), fontsize=8,
+        ncol = legend_columns(lab, ax.get_position().width * ax.figure.get_figwidth(), 3)
+        ax.legend(h, lab, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=ncol, fontsize=8,
                   frameon=False, borderaxespad=0.2)
 
 
@@ -168,8 +179,8 @@ def plot_energy(runs: list[RunData], path: Path, labels=None) -> None:
     else:
         title = "Kinetic energy"
     # the legend above the axes: it never hides a curve
-    ax.legend(handles, names, loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=min(len(names), 4), fontsize=8,
-              frameon=False, borderaxespad=0.0)
+    ax.legend(handles, names, loc="lower left", bbox_to_anchor=(0.0, 1.01),
+              ncol=legend_columns(names, 0.8 * fig.get_figwidth()), fontsize=8, frameon=False, borderaxespad=0.0)
     fig.suptitle(title)
     fig.savefig(path, dpi=130)
     plt.close(fig)

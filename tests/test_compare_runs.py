@@ -118,3 +118,16 @@ def test_broken_bonds_by_distance_from_the_front_per_metre_of_front():
     assert np.isnan(share_broken_near_front(pos, pairs, broken, 100.0, 1.0))
     with pytest.raises(ValueError):
         broken_by_distance(pos, pairs, broken, 100.0, width=0.0, bin_width=20.0, max_distance=100.0)
+
+
+def test_legend_above_the_axes_takes_only_the_columns_that_fit():
+    """Long run labels go one per row (four 39-character labels in 6 in of 8-point text would need ~11 in in one
+    row and squeeze the axes); short ones share a row, never more columns than entries or than asked for."""
+    from postprocess.post import legend_columns
+
+    long = ["Scale 4 m, seed rule, physical settling"] * 3 + ["fracture switched on"]
+    assert legend_columns(long, 6.0) == 1
+    assert legend_columns(["a", "b", "c", "d", "e"], 6.0) == 4
+    assert legend_columns(["a", "b"], 6.0) == 2
+    assert legend_columns(["x" * 20] * 4, 6.0) == 3     # 26 characters per column, 84 per row
+    assert legend_columns([], 6.0) == 1
