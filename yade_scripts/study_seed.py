@@ -64,9 +64,8 @@ def describe(run_dir: Path) -> dict | None:
         broken = np.asarray(rd.frame(-1)["bond_broken"], bool)
         front = float(rd.attrs.get("front_x", np.nan))
         series = rd.series()
-        times = rd.frame_times()
-        settled = rd.frame(int(np.flatnonzero(times <= cfg.fracture.after_time + 1e-9)[-1])) \
-            if np.any(times <= cfg.fracture.after_time + 1e-9) else None
+        before = np.flatnonzero(rd.frame_times() <= cfg.fracture.after_time + 1e-9)
+        settled = rd.frame(int(before[-1])) if len(before) else None
     eps_c = cfg.fracture.strain_threshold
     if settled is not None:   # the last frame of the settling phase: every bond is still intact
         sea = cfg.water.sea_level
@@ -174,7 +173,14 @@ def collect(runs: Path) -> dict:
 
 
 def label(s: dict) -> str:
+    """"Scale 4 m, seed rule" followed by what differs from the size trend's runs (:func:`variant`)."""
     rule = {"seed": "seed rule", "hidem_v2": "HiDEM v2.1.1 rule"}.get(s["rule"], s["rule"])
+    extra = variant(s)
+    return f"Scale {s['scale']:g} m, {rule}" + (", " + extra if extra else "")
+
+
+def variant(s: dict) -> str:
+    """What differs from the size trend's runs (HCP, fast settling, step 0.5 x, 200 m x 30 m, the notch), or ""."""
     extra = []
     if s["lattice"] != "hcp":
         extra.append(s["lattice"].upper())
@@ -186,7 +192,7 @@ def label(s: dict) -> str:
         extra.append(f"{s['length']:g} m x {s['width']:g} m")
     if not s["undercut"].startswith("waterline notch"):
         extra.append(s["undercut"])
-    return f"Scale {s['scale']:g} m, {rule}" + (", " + ", ".join(extra) if extra else "")
+    return ", ".join(extra)
 
 
 # --------------------------------------------------------------------------
@@ -503,7 +509,7 @@ def section(data: dict, runs: Path, doc_dir: Path) -> list[str]:
             beyond = ("beyond" if abs(r - 1) > lim else "within") + " twice the noise floor" \
                 if math.isfinite(lim) and math.isfinite(r) else "(no noise floor measured)"
             rf = s["front_per_100m"] / base["front_per_100m"] if base["front_per_100m"] else math.nan
-            said.append(f"{label(s).split(', ')[-1]} breaks x{fmt(r)} the bonds of the HCP, fast-settled run ({beyond}; "
+            said.append(f"{variant(s)} breaks x{fmt(r)} the bonds of the HCP, fast-settled run ({beyond}; "
                         f"front zone x{fmt(rf)})")
         if said:
             L += ["At Scale 4 m " + "; ".join(said) + ": the lattice (HCP in the seed's words, FCC in HiDEM's code) "
@@ -574,16 +580,16 @@ def verdict_section(data: dict, fits: dict, seed_exp: float, noise_rel: float) -
             if f is None:
                 continue
             sig = f.sigmas_from(seed_exp)
-            if math.isfinite(f.se) and abs(f.exponent) <= 2 * f.se:
+            flat = math.isfinite(f.se) and abs(f.exponent) <= 2 * f.se
+            if flat:
                 trend = "no significant trend with size"
             else:
                 trend = "more broken bonds at smaller sizes" if f.exponent < 0 else "fewer broken bonds at smaller sizes"
-            significant = math.isfinite(f.se) and abs(f.exponent) > 2 * f.se
-            if not math.isfinite(sig):
+            if not math.isfinite(sig):   # no s.e.
                 seed = "no error estimate"
             elif sig <= 2:
                 seed = "consistent with the seed's exponent"
-            elif significant and f.exponent * seed_exp > 0:
+            elif not flat and f.exponent * seed_exp > 0:
                 seed = ("the seed's direction with a " + ("steeper" if abs(f.exponent) > abs(seed_exp) else "shallower")
                         + " exponent than the seed's")
             else:

@@ -340,12 +340,12 @@ def yade_batch_table(sweep: dict, points: list[dict], out_dir: Path) -> str:
 PROGRESS_EVERY = 60.0
 
 
-def work_fraction(run_dir: Path) -> float:
-    """How much of one run is done, 0..1: 1 if completed, else its manifest's ``simulated_time`` over
-    ``run.duration`` (0 without a readable manifest)."""
+def work_fraction(run) -> float:
+    """How much of one run (a folder path or an open RunFolder) is done, 0..1: 1 if completed, else its
+    manifest's ``simulated_time`` over ``run.duration`` (0 without a readable manifest)."""
     from postprocess.runfolder import RunFolder
 
-    folder = RunFolder(run_dir)
+    folder = run if isinstance(run, RunFolder) else RunFolder(run)
     try:
         if folder.completed:
             return 1.0
@@ -373,7 +373,7 @@ def progress_line(name: str, pending: list[dict], out: Path, total: int, failed:
         try:
             if folder.manifest.get("status") == "running":
                 running += 1
-                frac += work_fraction(out / p["run_id"])
+                frac += work_fraction(folder)   # the manifest just read, not read again
         except (ValueError, OSError):
             continue
     done = total - len(pending)
@@ -424,8 +424,14 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
     cfg_dir.mkdir(exist_ok=True)
     for p, c in zip(points, cfgs):
         atomic_write_text(cfg_dir / f"{p['run_id']}.toml", c.to_toml())
-    rows = {p["run_id"]: _row(p, dict(status=_status(out / p["run_id"])), out / p["run_id"]) for p in points}
+    status = {p["run_id"]: _status(out / p["run_id"]) for p in points}
+    rows = {p["run_id"]: _row(p, dict(status=status[p["run_id"]]), out / p["run_id"]) for p in points}
     write_summary(out, list(rows.values()))
+    # work already done (completed runs, checkpoints to resume), measured before any run starts: it takes none
+    # of this sweep's time
+    work_at_start = sum(work_fraction(out / p["run_id"]) for p in points
+                        if status[p["run_id"]] in ("completed", "resumable")
+                        and _same_config(str(cfg_dir / f"{p['run_id']}.toml"), out / p["run_id"]))
 
     from distributed import Client, wait
     from distributed.utils import TimeoutError as DaskTimeout
@@ -446,10 +452,6 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
                               str(PROJECT_ROOT), str(sweep["from_dir"]) if sweep["from_dir"] else None,
                               key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
             futures[f] = p
-        # work already done (completed runs, checkpoints to resume): it takes none of this sweep's time
-        work_at_start = sum(work_fraction(out / p["run_id"]) for p in points
-                            if _status(out / p["run_id"]) in ("completed", "resumable")
-                            and _same_config(str(cfg_dir / f"{p['run_id']}.toml"), out / p["run_id"]))
         pending, t_start = set(futures), time.time()
         while pending:
             try:
