@@ -137,6 +137,23 @@ def welch_interval(a, b, level: float = LEVEL) -> Interval:
     return _interval(d, math.sqrt(se2), dof, ea.n + eb.n, level)
 
 
+def clopper_pearson(k: int, n: int, level: float = LEVEL) -> tuple[float, float]:
+    """The exact (Clopper-Pearson) two-sided interval of a probability seen k times in n trials.
+
+    lo = B^-1(alpha/2; k, n - k + 1), hi = B^-1(1 - alpha/2; k + 1, n - k) with B^-1 the beta quantile and
+    alpha = 1 - level; lo = 0 when k = 0, hi = 1 when k = n (Clopper & Pearson 1934, Biometrika 26, 404).
+    With k = 0 the upper end is 1 - (alpha/2)^(1/n): 0.52 for 5 trials at 95 %.
+    """
+    from scipy.stats import beta
+
+    if not (0 <= k <= n and n >= 1):
+        raise ValueError(f"clopper_pearson needs 0 <= k <= n and n >= 1, got k = {k}, n = {n}")
+    alpha = 1.0 - level
+    lo = 0.0 if k == 0 else float(beta.ppf(alpha / 2, k, n - k + 1))
+    hi = 1.0 if k == n else float(beta.ppf(1 - alpha / 2, k + 1, n - k))
+    return lo, hi
+
+
 def satterthwaite_dof(coefficients, variances, dofs) -> float:
     """nu = (sum c_i^2 v_i)^2 / sum (c_i^2 v_i)^2 / nu_i: the degrees of freedom of a linear combination
     sum c_i y_i of independent estimates with estimated variances v_i on nu_i degrees of freedom each."""

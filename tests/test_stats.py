@@ -105,3 +105,17 @@ def test_relation_reads_the_interval_only():
     iv = stats.mean_interval([1.0, 1.2, 0.8, 1.1, 0.9]).interval
     assert stats.relation(iv, 0.0) == "above" and stats.relation(iv, 1.0) == "contains"
     assert stats.relation(iv, 5.0) == "below" and stats.relation(stats.mean_interval([1.0]).interval, 0) == "unknown"
+
+
+def test_clopper_pearson_matches_its_closed_forms_and_tables():
+    """Clopper-Pearson (1934): with k = 0 of n the upper end is 1 - (alpha/2)^(1/n) (0.5218 for n = 5 at
+    95 %), with k = n the lower end is (alpha/2)^(1/n); the textbook interval for 1 of 10 is
+    [0.00253, 0.4450]; and the interval of k of n mirrors that of n - k (lo(k) = 1 - hi(n - k))."""
+    assert stats.clopper_pearson(0, 5) == (0.0, pytest.approx(1 - 0.025 ** 0.2, rel=1e-9))
+    assert stats.clopper_pearson(5, 5) == (pytest.approx(0.025 ** 0.2, rel=1e-9), 1.0)
+    lo, hi = stats.clopper_pearson(1, 10)
+    assert lo == pytest.approx(0.00253, abs=1e-5) and hi == pytest.approx(0.4450, abs=1e-4)
+    for k in range(8):
+        assert stats.clopper_pearson(k, 7)[0] == pytest.approx(1 - stats.clopper_pearson(7 - k, 7)[1], abs=1e-12)
+    with pytest.raises(ValueError, match="k = 3, n = 2"):
+        stats.clopper_pearson(3, 2)

@@ -182,3 +182,16 @@ def test_a_difference_without_spread_gets_no_verdict():
     iv = stats.welch_interval([0.0, 0.0], [0.0, 0.0])
     line = ss.difference_words(iv, "notch 10 m against none, broken bonds (%)")
     assert "no verdict" in line and "no difference" not in line and "raises" not in line
+
+
+def test_no_bond_broken_on_either_side_bounds_how_often_a_run_breaks_any():
+    """Five members on each side, none with a broken bond: still no verdict on a difference, but the runs bound
+    the chance that a run breaks any bond: below 1 - 0.025^(1/5) = 52 % on each side (Clopper-Pearson 95 %).
+    With a non-zero but equal value on both sides there is no such bound (it is not a count of zeros)."""
+    iv = stats.welch_interval([0.0] * 5, [0.0] * 5)
+    line = ss.difference_words(iv, "notch 10 m against none, broken bonds (%)", members=([0.0] * 5, [0.0] * 5))
+    assert "no verdict" in line and "rarer than 52 % with the change and 52 % without it" in line
+    line = ss.difference_words(iv, "x", members=([0.0] * 3, [0.0] * 5))
+    assert "0 of 5 and 0 of 3" in line and "rarer than 52 % with the change and 71 % without it" in line
+    same = ss.difference_words(stats.welch_interval([2.0] * 5, [2.0] * 5), "x", members=([2.0] * 5, [2.0] * 5))
+    assert "rarer" not in same and "no verdict" in same

@@ -139,11 +139,16 @@ def collect(runs: Path) -> dict:
 # ensembles, fits and the verdicts read from their intervals
 # --------------------------------------------------------------------------
 
+def member_values(point: dict, key: str) -> list:
+    """One measure's finite values over a point's members (None and non-finite values skipped)."""
+    return [m[key] for m in point["members"] if m.get(key) is not None and math.isfinite(m[key])]
+
+
 def ensemble(point: dict, key: str):
     """postprocess.stats.Ensemble of one measure over a point's members (None values skipped), or None."""
     from postprocess import stats
 
-    vals = [m[key] for m in point["members"] if m.get(key) is not None and math.isfinite(m[key])]
+    vals = member_values(point, key)
     return stats.mean_interval(vals) if vals else None
 
 
@@ -192,18 +197,43 @@ def seed_words(interval, seed: float = SEED_EXPONENT) -> str:
     return f"the seed's {seed:.2f} lies outside it (the exponent is {'steeper' if r == 'below' else 'shallower'})"
 
 
-def difference_words(iv, what: str, unit: str = "") -> str:
-    """A Welch difference (b - a) read from its interval."""
-    from postprocess.stats import relation
+def difference_words(iv, what: str, unit: str = "", members: tuple | None = None) -> str:
+    """A Welch difference (b - a) read from its interval.
+
+    ``members``: the two sides' member values (a, b). Where every member of both sides is 0 (no bond broke
+    in any run), the Welch interval has zero width, which is no evidence of "no difference"; what the runs do
+    bound is how often a run breaks any bond at all: k = 0 of n runs, Clopper-Pearson's 95 % upper end
+    1 - 0.025^(1/n) on each side.
+    """
+    from postprocess.stats import clopper_pearson, relation
 
     r = relation(iv, 0.0)
     if r == "unknown":
         return f"{what}: no interval (fewer than two members on a side)"
     if math.isinf(iv.dof):   # no spread on either side: the members of each ensemble are all equal
-        return (f"{what}: every member of each side gives the same value (difference {iv.value:.2f}{unit}): no "
-                "spread to build an interval from, so no verdict yet")
+        out = (f"{what}: every member of each side gives the same value (difference {iv.value:.2f}{unit}): no "
+               "spread to build an interval from, so no verdict on a difference")
+        if members is not None and all(v == 0 for side in members for v in side):
+            na, nb = (len(side) for side in members)
+            out += (f"; no run of either side gave a non-zero value (0 of {nb} and 0 of {na}), so a run with any "
+                    f"is rarer than {100 * clopper_pearson(0, nb)[1]:.0f} % with the change and "
+                    f"{100 * clopper_pearson(0, na)[1]:.0f} % without it (95 %, Clopper-Pearson)")
+        return out
     verdict = {"above": "raises it", "below": "lowers it", "contains": "no difference at 95 %"}[r]
     return f"{what}: {verdict}, difference {iv.text(2)}{unit} (Welch, {iv.dof:.1f} dof)"
+
+
+def difference_lines(base: dict, point: dict) -> list[str]:
+    """``point`` against ``base`` in the measures every scenario is compared in (all broken bonds, and those
+    more than 100 m from the front): one difference_words line per measure both sides have members of."""
+    from postprocess import stats
+
+    out = []
+    for key, words in (("broken_percent", "broken bonds (%)"), ("far_per_100m", MEASURES["far_per_100m"])):
+        a, b = member_values(base, key), member_values(point, key)
+        if a and b:
+            out.append(difference_words(stats.welch_interval(a, b), words, members=(a, b)))
+    return out
 
 
 def exponent_difference(a, b):
@@ -408,8 +438,6 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
 def notch_section(points: dict, doc_dir: Path) -> list[str]:
     """The notch-depth series: per depth the ensembles, where the fractures sit, the pre-fracture peak, and
     Welch differences against depth 0."""
-    from postprocess import stats
-
     order = sorted(points.items(), key=lambda kv: kv[1]["params"].get("undercut.front_depth", 0.0))
     L = ["| notch depth (m) | Scale (m) | members (done of planned) | before fracture: largest surface stress / "
          "strength, mean [95 %] | at (m from the front), mean | bonds at eps_c before fracture, largest member "
@@ -427,13 +455,8 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
     base = order[0][1] if order else None
     if base is not None and base["members"]:
         for pid, p in order[1:]:
-            for key, words in (("broken_percent", "broken bonds (%)"), ("far_per_100m", MEASURES["far_per_100m"])):
-                a, b = ensemble(base, key), ensemble(p, key)
-                if a is None or b is None:
-                    continue
-                iv = stats.welch_interval(a, b)
-                L.append(f"* notch {p['params'].get('undercut.front_depth', 0.0):g} m against none, "
-                         + difference_words(iv, words) + ".")
+            L += [f"* notch {p['params'].get('undercut.front_depth', 0.0):g} m against none, {line}."
+                  for line in difference_lines(base, p)]
         L.append("")
     if any(p["members"] for _, p in order):
         plot_profiles([(f"notch {p['params'].get('undercut.front_depth', 0.0):g} m", p) for _, p in order],
@@ -444,19 +467,13 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
 
 def scenario_section(points: dict, base: dict | None, label) -> list[str]:
     """Scenarios (undercuts, smoothing) against a reference point with Welch differences."""
-    from postprocess import stats
-
     L = [*POINT_HEAD]
     for pid, p in points.items():
         L.append(point_row(pid, p))
     L.append("")
     if base is not None and base["members"]:
         for pid, p in points.items():
-            for key, words in (("broken_percent", "broken bonds (%)"), ("far_per_100m", MEASURES["far_per_100m"])):
-                a, b = ensemble(base, key), ensemble(p, key)
-                if a is None or b is None:
-                    continue
-                L.append(f"* {label(pid, p)}: " + difference_words(stats.welch_interval(a, b), words) + ".")
+            L += [f"* {label(pid, p)}: {line}." for line in difference_lines(base, p)]
         L.append("")
     return L
 
