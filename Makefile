@@ -13,7 +13,7 @@ help:
 	@echo "make test      run the test suite (unit + small-block YADE tests; not the slow ones)"
 	@echo "make validate  slow validation suite and docs/validation.md"
 	@echo "make bench     benchmarks (packing, per-step cost) -> benchmarks/results/"
-	@echo "make perf      speed-accuracy charts -> docs/performance.md"
+	@echo "make perf      make bench, then the speed-accuracy charts (60 runs, ~45 min on 2 cores) -> docs/performance.md"
 	@echo "make study     the Bowdoin study runs -> docs/study.md"
 	@echo "make study-seed  the seed's findings in ensembles (compute plan: docs/study.md) -> docs/study.md"
 	@echo "make setup     install Debian packages, .venv and the project (done by the targets above)"
@@ -44,7 +44,7 @@ bench: setup
 	$(PY) benchmarks/bench_step.py
 
 perf: bench
-	$(PY) benchmarks/speed_accuracy.py --runs $(RUNS)/perf
+	$(PY) benchmarks/speed_accuracy.py --runs $(RUNS)/perf --jobs 2
 	$(PY) benchmarks/perf_report.py --runs $(RUNS)/perf --out docs/performance.md
 
 study: setup

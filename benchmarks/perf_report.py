@@ -24,6 +24,7 @@ sys.path.insert(0, str(ROOT))
 from glacier_setup.config import load_config  # noqa: E402
 from postprocess.compare_runs import Ensemble, RunRecord, ensemble, errors  # noqa: E402
 from postprocess.runfolder import atomic_write_text  # noqa: E402
+from benchmarks.bench_demo import TARGETS, holder, needed, shares_line  # noqa: E402
 
 STEP_CSV = ROOT / "glacier_setup" / "data" / "step_cost.csv"
 PACKING_CSV = ROOT / "benchmarks" / "results" / "packing.csv"
@@ -42,11 +43,14 @@ def load(folder: Path) -> list[dict]:
     return plan
 
 
-def noise_sd(groups: list[Ensemble]) -> float:
-    """Pooled standard deviation of the ensembles (members differ only by a 0.1 % change of the step)."""
+def noise_sd(groups: list[Ensemble], resolution: float = 0.0) -> float:
+    """Pooled standard deviation of the ensembles (members differ only by a 0.1 % change of the step), in
+    percentage points of broken bonds, and never below ``resolution`` (one bond's share, 100 / M % of M bonds:
+    where fracture is not chaotic every member breaks the same bonds, and a pooled 0 would make any
+    difference, even of one bond, "off")."""
     num = sum((e.n - 1) * e.sd ** 2 for e in groups if e.n >= 2)
     den = sum(e.n - 1 for e in groups if e.n >= 2)
-    return float(np.sqrt(num / den)) if den else float("nan")
+    return max(float(np.sqrt(num / den)), resolution) if den else float("nan")
 
 
 def verdict(value: float, ref: Ensemble, sd: float) -> str:
@@ -114,8 +118,9 @@ def scene_sections(scene: str, plan: list, img: Path) -> tuple[list, dict]:
     if not refs:
         return [f"## {scene}: the reference has not run yet", ""], {}
     ref_ens, def_ens = ensemble(refs), ensemble(defs)
-    sd = noise_sd([ref_ens, def_ens])
     ref0 = refs[0]
+    one_bond = 100.0 / max(len(ref0.broken), 1)
+    sd = noise_sd([ref_ens, def_ens], one_bond)
     ref_wall = float(np.mean([r.wall for r in refs]))
     def_wall = float(np.mean([r.wall for r in defs])) if defs else float("nan")
     members = ", ".join(f"{v:.2f}" for v in ref_ens.values)
@@ -123,10 +128,13 @@ def scene_sections(scene: str, plan: list, img: Path) -> tuple[list, dict]:
            f"Reference: everything exact at {ref0.dt:.3g} s, {ref_ens.n} members (broken bonds {members} %; "
            f"{ref_wall:.0f} s of stepping each). Defaults: {def_ens.n} members, broken bonds "
            + ", ".join(f"{v:.2f}" for v in def_ens.values) + f" % ({def_wall:.0f} s each). Noise: the members of "
-           f"each ensemble differ only by a 0.1 % change of the step; their pooled standard deviation is "
+           f"each ensemble differ only by a 0.1 % change of the step; their pooled standard deviation, and at "
+           f"least one bond's share ({one_bond:.3g} points of {len(ref0.broken)} bonds), is "
            f"{sd:.3g} percentage points of broken bonds ({100 * sd / ref_ens.mean:.0f} % of the reference's "
            f"mean). A setting is *within noise* when its broken bonds lie within {K_NOISE:g} noise sd of the "
-           "reference mean.", ""]
+           "reference mean. *Settling KE error*: the largest relative difference of the windowed kinetic energy "
+           "before fracture.after_time; fast settling (YADE's non-viscous damping at its own step) only has to "
+           "reach the settled state, not follow the physical settling's path, so it reads about 100 %.", ""]
     groups = {}
     for p in runs:
         if p["group"] in ("reference", "stability"):
@@ -144,7 +152,7 @@ def scene_sections(scene: str, plan: list, img: Path) -> tuple[list, dict]:
             row = dict(label=p["label"], status=r.status, dt=r.dt, wall=r.wall, speedup=ref_wall / r.wall,
                        **e)
             row["verdict"] = verdict(row.get("broken_percent", np.nan), ref_ens, sd) if r.status == "completed" \
-                else r.status
+                else (f"{r.status} ({r.failure.get('kind')})" if r.failure else r.status)
             rows.append(row)
             numbers["rows"][(group, p["label"])] = row
         if not rows:
@@ -161,20 +169,28 @@ def scene_sections(scene: str, plan: list, img: Path) -> tuple[list, dict]:
                        f"{fmt(r.get('peak_shift'), 1)} | {fmt(r.get('ke_error'), 1, True)} | "
                        f"{fmt(r.get('crevasse_overlap'))} |" + (f" {fmt(r.get('tip_error'), 2, True)} |" if has_tip else ""))
         out.append("")
-    out += stability_section([p for p in runs if p["group"] == "stability"])
+    out += stability_section([p for p in runs if p["group"] == "stability"], ref_ens)
     return out, numbers
 
 
-def stability_section(items: list) -> list:
+def stability_section(items: list, ref: Ensemble | None = None) -> list:
+    """The failure cases: how each run ended, the bonds it broke against the reference's, the overload of the
+    bonds broken at one check, and the settling's kinetic-energy drop (peak / value at fracture.after_time)."""
     rows = [p for p in items if p["record"] is not None]
     if not rows:
         return []
-    out = ["### Stability map", "", "| case | outcome | how the code stopped | median / max bond overload (x eps_c) |",
-           "|---|---|---|---|"]
+    out = ["### Stability map", "",
+           "Physical settling (the case's step and damping from the start). A run that completes may still be "
+           "wrong: compare its broken bonds with the reference's"
+           + (f" ({ref.mean:.2f} %)" if ref is not None and ref.n else "") + ".", "",
+           "| case | outcome | how the code stopped | broken bonds (%) | median / max bond overload (x eps_c) "
+           "| KE drop by the fracture time |", "|---|---|---|---|---|---|"]
     for p in rows:
         r = p["record"]
         how = "-" if not r.failure else f"exit 3: {r.failure.get('kind')}: {r.failure.get('reason')}"
-        out.append(f"| {p['label']} | {r.status} | {how} | {fmt(r.median_overload)} / {fmt(r.max_overload)} |")
+        out.append(f"| {p['label']} | {r.status} | {how} | {fmt(r.broken_percent)} | {fmt(r.median_overload)} / "
+                   f"{fmt(r.max_overload)} | " + (f"{r.ke_drop:.3g}" if r.ke_drop and np.isfinite(r.ke_drop) else "-")
+                   + " |")
     return out + [""]
 
 
@@ -188,11 +204,13 @@ def why_section(numbers: dict) -> list:
            "`shear_slip_vu` in docs/validation.md). Applied as a force on the half-step velocities right before "
            "NewtonIntegrator (`damping.scheme = \"force\"`), the offset is the static F / ks at any step "
            "(`shear_slip`).",
-           "* **Applying it every k steps at once.** The lumped impulse samples the fastest lattice mode (period "
-           "about pi / s steps at s = dt / dt_critical) every k steps; once k s exceeds about 1.5 it aliases and "
-           "stops damping that mode, and bonds overshoot and break. `damping.interval = \"auto\"` keeps "
-           "k s <= 1.25; `fracture.check_interval = \"auto\"` checks the combined rule about once per critical "
-           "step (a bond's load cannot change much faster).", ""]
+           "* **Applying it every k steps at once** (the Python engines). The lumped impulse samples the fastest "
+           "lattice mode (period about pi / s steps at s = dt / dt_critical) every k steps; once k s exceeds about "
+           "1.5 it aliases and stops damping that mode, and bonds overshoot and break. There "
+           "`damping.interval = \"auto\"` keeps k s <= 1.25 and `fracture.check_interval = \"auto\"` checks the "
+           "combined rule about once per critical step (a bond's load cannot change much faster). The compiled "
+           "engines (shipped) damp and check every step inside YADE's interaction loop, so neither applies.", ""]
+    s0 = load_config(None).run.dt_safety    # the shipped step: the defaults' ensemble
     for scene, nb in numbers.items():
         if not nb:
             continue
@@ -200,11 +218,14 @@ def why_section(numbers: dict) -> list:
         old = {k[1]: v for k, v in nb["rows"].items() if k[0].startswith("time step, damping at the start")}
         if not (cur or old):
             continue
+        if nb["defaults"].n:
+            cur.setdefault(f"x{s0:g}", dict(broken_percent=nb["defaults"].mean,
+                                            verdict=verdict(nb["defaults"].mean, nb["ref"], nb["sd"])))
         steps = sorted({*cur, *old}, key=lambda s: float(s[1:]))
         out += [f"**{scene}** (reference {nb['ref'].mean:.2f} % +- {nb['sd']:.2f} noise sd; defaults "
                 f"{nb['defaults'].mean:.2f} %):", "",
-                "| step / critical | damping as a force, auto intervals (shipped) | damping at the start of the "
-                "step, every 5 (earlier) |", "|---|---|---|"]
+                "| step / critical | damping as a force, every step (compiled engines, shipped) | damping at the "
+                "start of the step, every 5 (earlier; Python engines) |", "|---|---|---|"]
         for s in steps:
             a, b = cur.get(s), old.get(s)
             out.append(f"| {s[1:]} | " + (f"{fmt(a.get('broken_percent'))} % ({a['verdict']})" if a else "-")
@@ -221,10 +242,12 @@ def why_section(numbers: dict) -> list:
 def summary_section(numbers: dict, steps: list) -> list:
     cfg = load_config(None)
     out = ["## Summary", "",
-           f"Shipped defaults (`configs/defaults.toml`): run.dt_safety = {cfg.run.dt_safety:g} x the critical step "
-           f"(settle.mode = \"{cfg.settle.mode}\"), damping.scheme = \"{cfg.damping.scheme}\", damping.interval = "
-           f"{cfg.damping.interval!r}, fracture.check_interval = {cfg.fracture.check_interval!r}, "
-           f"drag.update_interval = {cfg.drag.update_interval}.", ""]
+           f"Shipped defaults (`configs/defaults.toml`): model.engines = \"{cfg.model.engines}\", run.dt_safety = "
+           f"{cfg.run.dt_safety:g} x the critical step (settle.mode = \"{cfg.settle.mode}\", "
+           f"settle.dt_safety = {cfg.settle.dt_safety:g}), damping.scheme = \"{cfg.damping.scheme}\", "
+           f"damping.form = \"{cfg.damping.form}\". The intervals (damping.interval = {cfg.damping.interval!r}, "
+           f"fracture.check_interval = {cfg.fracture.check_interval!r}, drag.update_interval = "
+           f"{cfg.drag.update_interval}) are the Python engines' only; the compiled ones act every step.", ""]
     for scene, nb in numbers.items():
         if not nb or not nb["defaults"].n:
             continue
@@ -300,12 +323,24 @@ def engines_section() -> list:
     for r in rows:
         out.append(f"| {r['commit']} | {r['engines']} | {r['threads']} | {float(r['wall_s']):.1f} | "
                    f"{float(r['us_per_particle_step']):.2f} | {float(r['broken_percent']):.2f} |")
+    for r in rows:
+        r["wall_s"] = float(r["wall_s"])
     for th in sorted({r["threads"] for r in rows}):
-        old = [float(r["wall_s"]) for r in rows if r["threads"] == th and r["code"] == "ref"]
-        new = [float(r["wall_s"]) for r in rows if r["threads"] == th and r["code"] == "new"]
-        if old and new:
-            out.append(f"\n{th} thread(s): this checkout steps the demo {np.median(old) / np.median(new):.2f} x "
-                       f"faster than {ref} (medians).")
+        old = [r for r in rows if r["threads"] == th and r["code"] == "ref"]
+        new = [r for r in rows if r["threads"] == th and r["code"] == "new"]
+        if not (old and new):
+            continue
+        gain = np.median([r["wall_s"] for r in old]) / np.median([r["wall_s"] for r in new])
+        line = f"\n{th} thread(s): this checkout steps the demo {gain:.2f} x faster than {ref} (medians)"
+        target = TARGETS.get(int(th))
+        if "engine_seconds" in new[0]:
+            if target is not None:
+                name, share = holder(new)
+                line += (f"; target >= {target:g} x " + ("met" if gain >= target else
+                         f"missed: `{name}` holds {100 * share:.0f} % of the stepping, and "
+                         + needed(old, new, target, name)))
+            line += f". Shares of the stepping, this checkout: {shares_line(new)}; {ref}: {shares_line(old)}"
+        out.append(line + ".")
     return out + [""]
 
 
@@ -337,6 +372,23 @@ def update_costs(out_md: Path) -> None:
     atomic_write_text(out_md, text[:a] + new + "\n" + rest)
 
 
+ROW_FIELDS = ("label", "status", "verdict", "dt", "wall", "speedup", "broken_percent", "ke_error_fracture",
+              "peak_shift", "ke_error", "crevasse_overlap", "tip_error")
+
+
+def write_rows_csv(path: Path, numbers: dict) -> None:
+    """Every chart's rows (scene, group, then ROW_FIELDS; SI units, errors as fractions) as one CSV file."""
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(("scene", "group") + ROW_FIELDS)
+    for scene, nb in numbers.items():
+        for (group, _), row in (nb or {}).get("rows", {}).items():
+            w.writerow((scene, group) + tuple(row.get(k, "") for k in ROW_FIELDS))
+    atomic_write_text(path, buf.getvalue())
+
+
 def report(folder: Path, out_md: Path) -> None:
     img = out_md.parent / "performance"
     img.mkdir(parents=True, exist_ok=True)
@@ -346,10 +398,14 @@ def report(folder: Path, out_md: Path) -> None:
     for scene in dict.fromkeys(p["scene"] for p in plan):
         sec, numbers[scene] = scene_sections(scene, plan, img)
         body += sec
+    write_rows_csv(img / "speed_accuracy.csv", numbers)
     lines = ["# Performance: speed, accuracy and stability", "",
              "Generated by `make perf` (`benchmarks/speed_accuracy.py` runs, `benchmarks/perf_report.py` writes this "
              "page; `benchmarks/bench_step.py` and `benchmarks/bench_packing.py` the cost tables) on the 2-core "
-             "development machine. Wall times are of the time stepping, measured in the runs themselves.", ""]
+             "development machine, two runs at a time on one core each (`--jobs 2`, run.threads = 1). Wall times "
+             "are of the time stepping, measured in the runs themselves; compare the points of one chart, which "
+             "shared the machine alike. The numbers of every chart are in `docs/performance/speed_accuracy.csv`, "
+             "the step table's in `docs/performance/step.csv`.", ""]
     lines += summary_section(numbers, steps) + why_section(numbers) + cost_sections(steps, img) + body
     atomic_write_text(out_md, "\n".join(lines) + "\n")
 

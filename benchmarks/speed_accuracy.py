@@ -15,9 +15,17 @@ ensembles whose members differ only by such a perturbation of the step
 (``ensemble`` runs); their spread is the noise floor every other setting is
 judged against (postprocess.compare_runs).
 
+The shipped engines are the compiled ones, which apply the pair damping, the
+breakage rule, buoyancy and drag every step, so the plan charts what changes
+there (the step, the settling, the damping's form, the particle size, the
+domain). The Python engines (the readable reference) apply those terms every k
+steps; their intervals are charted as a group of their own, each run setting
+``model.engines = "python"``, and so is the earlier damping placement, which
+only they have.
+
 Stability maps run the failure cases on the block (a step beyond the critical
-one, a very long breakage-check interval, too little damping to settle) and
-record how the code stops.
+one, a very long breakage-check interval of the Python engines, too little
+damping to settle) and record how the code stops.
 
     .venv/bin/python benchmarks/speed_accuracy.py [--runs runs/perf] [--jobs 1] [--only demo|block] [--dry-run]
     .venv/bin/python benchmarks/perf_report.py [--runs runs/perf] [--out docs/performance.md]
@@ -50,6 +58,8 @@ REF_STEP = {"block": 0.05, "demo": 0.1}
 #: relative perturbations of the step that make an ensemble (0.1 % each: the same physics, another trajectory)
 PERTURB = (1.0, 1.001, 1.002, 1.003)
 REF_MEMBERS = {"block": 2, "demo": 3}
+#: the Python engines (the compiled ones, shipped, act every step and have no intervals)
+PYTHON = {"model.engines": "python"}
 DEFAULT_MEMBERS = 4
 
 
@@ -82,14 +92,17 @@ def plan_scene(scene: str) -> list[Run]:
              for k in range(DEFAULT_MEMBERS)]
     steps = sorted({0.1, 0.25, 0.5, 0.9} - {s0})
     runs += [Run(scene, "time step", f"x{s}", {"run.dt_safety": s}) for s in steps]
-    runs += [Run(scene, "time step, damping at the start of the step (the earlier scheme)", f"x{s}",
-                 {"run.dt_safety": s, "damping.scheme": "velocity_update", "damping.interval": 5})
+    runs += [Run(scene, "time step, damping at the start of the step (the earlier scheme, Python engines)", f"x{s}",
+                 dict(PYTHON, **{"run.dt_safety": s, "damping.scheme": "velocity_update", "damping.interval": 5}))
              for s in (0.1, 0.25, 0.5)]
-    runs += [Run(scene, "pair-damping interval", f"every {k}", {"damping.interval": k}) for k in (1, 2, 5)]
-    runs += [Run(scene, "breakage check interval", f"every {k}", {"fracture.check_interval": k})
-             for k in (1, 5, 10, 50)]
-    runs += [Run(scene, "drag/buoyancy update interval", f"every {n}",
-                 {"drag.update_interval": n, "buoyancy.update_interval": n}) for n in (1, 50)]
+    runs += [Run(scene, "Python engines and their intervals", label, dict(PYTHON, **over)) for label, over in (
+        ("auto intervals (their default)", {}),
+        ("everything every step", {"damping.interval": 1, "fracture.check_interval": 1, "drag.update_interval": 1,
+                                   "buoyancy.update_interval": 1, "damping.pairs_interval": 1}),
+        ("pair damping every 2", {"damping.interval": 2}),
+        ("breakage check every 10", {"fracture.check_interval": 10}),
+        ("breakage check every 50", {"fracture.check_interval": 50}),
+        ("drag/buoyancy every 50", {"drag.update_interval": 50, "buoyancy.update_interval": 50}))]
     runs += [Run(scene, "settling", "physical", {"settle.mode": "physical"}),
              Run(scene, "damping form", "bond_rate", {"damping.form": "bond_rate"})]
     if scene == "block":
@@ -104,15 +117,20 @@ def plan_scene(scene: str) -> list[Run]:
 
 
 def stability_runs() -> list[Run]:
-    """Failure cases on the block; each may fail on purpose (the report shows how the code stopped)."""
-    out = [Run("block", "stability", f"dt = {r} x critical", {"run.dt": f"critical*{r}",
-                                                                "run.allow_unstable_dt": True})
+    """Failure cases on the block; each may fail on purpose (the report shows how the code stopped).
+
+    They settle physically: with fast settling (non-viscous damping at its own step) a step beyond the
+    critical one would act only after the settling, and too little pair damping would still settle."""
+    phys = {"settle.mode": "physical"}
+    out = [Run("block", "stability", f"dt = {r} x critical", dict(phys, **{"run.dt": f"critical*{r}",
+                                                                           "run.allow_unstable_dt": True}))
            for r in (0.9, 1.0, 1.2, 1.41, 1.6, 2.0)]
-    out += [Run("block", "stability", f"check every {k}", {"fracture.check_interval": k, "fracture.max_overload": 3.0})
+    out += [Run("block", "stability", f"check every {k} (Python engines)",
+                dict(PYTHON, **phys, **{"fracture.check_interval": k, "fracture.max_overload": 3.0}))
             for k in (10, 50, 200, 1000)]
     out += [Run("block", "stability", f"pair damping {r}, no drag",
-                {"damping.pair_ratio": r, "drag.air": 0.0, "drag.water": 0.0, "bed.friction": 0.0,
-                 "run.settle_ratio": 10.0}) for r in (0.0, 0.01, 0.05)]
+                dict(phys, **{"damping.pair_ratio": r, "drag.air": 0.0, "drag.water": 0.0, "bed.friction": 0.0,
+                              "run.settle_ratio": 10.0})) for r in (0.0, 0.01, 0.05)]
     return out
 
 
@@ -170,8 +188,9 @@ def main(argv=None) -> int:
     ap.add_argument("--dry-run", action="store_true", help="write the plan and list the runs, run nothing")
     a = ap.parse_args(argv)
     folder = Path(a.runs)
-    runs = [r for scene in (a.only or sorted(SCENES)) for r in plan_scene(scene)]
-    todo = write_plan(runs, folder)
+    # plan.json always holds every scene's runs (the report reads it); --only restricts what runs now
+    planned = write_plan([r for scene in sorted(SCENES) for r in plan_scene(scene)], folder)
+    todo = [(r, path) for r, path in planned if r.scene in (a.only or SCENES)]
     if a.dry_run:
         for r, _ in todo:
             print(f"{r.id}: {r.over}")
