@@ -195,3 +195,31 @@ def test_no_bond_broken_on_either_side_bounds_how_often_a_run_breaks_any():
     assert "0 of 5 and 0 of 3" in line and "rarer than 52 % with the change and 71 % without it" in line
     same = ss.difference_words(stats.welch_interval([2.0] * 5, [2.0] * 5), "x", members=([2.0] * 5, [2.0] * 5))
     assert "rarer" not in same and "no verdict" in same
+
+
+def test_member_archive_round_trip_and_configuration_guard(tmp_path):
+    """A member written to the archive comes back with the same numbers (bands and profile included) and
+    flagged archived; collect() uses an archived record only for the point's present configuration
+    (sha256 of its TOML): a record of another configuration is left out and counted, and a run already
+    held is not run again (run_experiments passes it as done elsewhere)."""
+    rid = ss.point_configs("ens_baseline_notch")
+    (rid30, cfg30), = [(r, c) for r, c in rid if r == "front_depth=30_r0"]
+    m = member(0.45, far=3.0, seed=0, pre=1.6)
+    rec = ss.to_record(m, cfg30, {"commit": "abc1234def"})
+    path = tmp_path / "study" / ss.ARCHIVE_NAME
+    ss.save_archive(path, {"ens_baseline_notch/front_depth=30_r0": rec,
+                           "ens_baseline_notch/front_depth=20_r0": dict(rec, config_sha256="0" * 64)})
+    held = ss.load_archive(path)
+    back = ss.from_record(held["ens_baseline_notch/front_depth=30_r0"])
+    assert back["archived"] and back["broken_percent"] == 0.45 and back["prefracture_peak"] == 1.6
+    assert back["bands"] == m["bands"] and np.allclose(back["profile"][1], m["profile"][1], rtol=1e-6)
+    data = ss.collect(tmp_path / "no-runs", held)
+    notch = data["ens_baseline_notch"]
+    assert [x["broken_percent"] for x in notch["front_depth=30"]["members"]] == [0.45]
+    assert notch["front_depth=20"]["members"] == [] and notch["front_depth=20"]["stale"] == 1
+    text = "\n".join(ss.provenance_lines(data))
+    assert "from the member archive" in text and ": 1;" in text and "abc1234" in text and "1 archived" in text
+    assert ss.archived_record(held, "ens_baseline_notch", "front_depth=30_r1", cfg30) is None   # another key
+    path.write_text('{"version": 99, "members": {}}')
+    with pytest.raises(ValueError, match="version 99"):
+        ss.load_archive(path)

@@ -246,3 +246,21 @@ def test_local_sweep_cluster_listens_on_loopback_only():
         cluster.close()
     assert opened, "expected Dask's HTTP servers to be listening"
     assert all(ip in ("127.0.0.1", "::1") for ip, _ in opened), opened
+
+
+def test_points_done_elsewhere_are_not_run_and_say_so(tmp_path, capsys):
+    """A point the caller holds from another session (the seed study's member archive) is not run while the
+    sweep folder has no folder of it: the dry run and the summary row say "done elsewhere", and with every
+    point held the sweep completes without starting a run."""
+    from yade_scripts.app.sweep import run_sweep
+
+    sw = write_sweep(tmp_path / "s.toml", {"particles.diameter": [6.0, 5.0]})
+    out = tmp_path / "out"
+    assert run_sweep(sw, out, dry_run=True, done_elsewhere=["diameter=6"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "diameter=6: done elsewhere" in lines and "diameter=5: new" in lines
+    assert run_sweep(sw, out, done_elsewhere=["diameter=6", "diameter=5"]) == 0
+    rows = read_summary(out)
+    assert {r["status"] for r in rows.values()} == {"done elsewhere"}
+    assert not (out / "diameter=6").exists() and not (out / "diameter=5").exists()
+    assert "0 of 0 runs completed (2 done elsewhere)" in capsys.readouterr().err

@@ -506,8 +506,12 @@ def connect(scheduler: str):
 
 
 def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None, batch_table: str | None = None,
-              dry_run: bool = False) -> int:  # noqa: C901
+              dry_run: bool = False, done_elsewhere=()) -> int:  # noqa: C901
     """Run a sweep file into ``out`` (see module docstring); returns 0 if every run completed, else 1.
+
+    ``done_elsewhere``: run ids whose results the caller already holds from another machine or session (the
+    seed study's member archive); such a point is not run while ``out`` has no folder of it, and its summary row
+    says "done elsewhere".
 
     Everything is checked before a folder is made or a run starts: the sweep file, every point's configuration,
     the output folder (new, empty or a sweep folder of this tool, writable), every point's memory on a local
@@ -533,8 +537,9 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
               f"{yade_batch_command(str(batch_table), out)}")
         return 0
     if dry_run:
-        for p, c in zip(points, cfgs):
-            print(f"{p['run_id']}: {_status(out / p['run_id'])}")
+        for p in points:
+            st = _status(out / p["run_id"])
+            print(f"{p['run_id']}: {'done elsewhere' if st == 'new' and p['run_id'] in done_elsewhere else st}")
         return 0
     if not scheduler:
         check_point_memory(points, cfgs, jobs)
@@ -555,6 +560,7 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
         for p, c in zip(points, cfgs):
             atomic_write_text(cfg_dir / f"{p['run_id']}.toml", c.to_toml())
         status = {p["run_id"]: _status(out / p["run_id"]) for p in points}
+        status.update({i: "done elsewhere" for i in done_elsewhere if status.get(i) == "new"})
         rows = {p["run_id"]: _row(p, dict(status=status[p["run_id"]]), out / p["run_id"]) for p in points}
         write_summary(out, list(rows.values()))
         # work already done (completed runs, checkpoints to resume), measured before any run starts: it takes none
@@ -564,9 +570,13 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
                             and _same_config(str(cfg_dir / f"{p['run_id']}.toml"), out / p["run_id"]))
 
         where = scheduler or f"a local Dask cluster ({max(1, jobs)} at once)"
-        print(f"sweep {sweep['name']}: {len(points)} runs on {where}", file=sys.stderr)
+        elsewhere = [p for p in points if status[p["run_id"]] == "done elsewhere"]
+        print(f"sweep {sweep['name']}: {len(points) - len(elsewhere)} runs on {where}"
+              + (f" ({len(elsewhere)} more done elsewhere, not run again)" if elsewhere else ""), file=sys.stderr)
         futures = {}
         for p in points:
+            if status[p["run_id"]] == "done elsewhere":
+                continue
             f = client.submit(run_point, str(cfg_dir / f"{p['run_id']}.toml"), str(out / p["run_id"]), sys.executable,
                               str(PROJECT_ROOT), str(sweep["from_dir"]) if sweep["from_dir"] else None,
                               key=f"hidem-{sweep['name']}-{p['run_id']}-{time.time_ns()}", pure=False)
@@ -589,7 +599,7 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
                     failed += 1
                 print(f"  {p['run_id']}: {res.get('status')}" + (f" ({res['error']})" if res.get("error") else ""),
                       file=sys.stderr)
-            print(progress_line(sweep["name"], [futures[f] for f in pending], out, len(points), failed,
+            print(progress_line(sweep["name"], [futures[f] for f in pending], out, len(futures), failed,
                                 time.time() - t_start, work_at_start), file=sys.stderr, flush=True)
     except KeyboardInterrupt:
         print("sweep interrupted: runs in progress write checkpoints; call hidem sweep again to resume",
@@ -599,6 +609,7 @@ def run_sweep(path: Path, out: Path, jobs: int = 1, scheduler: str | None = None
         client.close()
         if cluster is not None:
             cluster.close()
-    print(f"sweep {sweep['name']}: {len(points) - failed} of {len(points)} runs completed; summary: "
+    print(f"sweep {sweep['name']}: {len(futures) - failed} of {len(futures)} runs completed"
+          + (f" ({len(points) - len(futures)} done elsewhere)" if len(futures) < len(points) else "") + "; summary: "
           f"{out / 'summary.csv'}", file=sys.stderr)
     return 0 if failed == 0 else 1

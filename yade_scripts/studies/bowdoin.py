@@ -371,7 +371,8 @@ def main(argv=None) -> int:
     if a.part == "seed":
         runs = Path(a.runs or ROOT / "runs" / "seed")
         if not a.report_only:
-            study_seed.run_experiments(runs, a.jobs, [p for p in a.seed_parts.split(",") if p] or None)
+            study_seed.run_experiments(runs, a.jobs, [p for p in a.seed_parts.split(",") if p] or None,
+                                       archive=study_seed.archive_path(doc))
         study_seed.write(doc, runs)
         print(f"wrote {doc}", file=sys.stderr)
         return 0

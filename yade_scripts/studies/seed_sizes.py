@@ -19,7 +19,10 @@ decide (the compute plan and its parts: :mod:`.plan`):
   is derived from an interval (postprocess.stats.relation), never from one run;
 * a part without runs, or with too few members for an interval, is reported as missing, with why.
 
-The section is written from the run folders only (their summaries, configurations and results).
+The section is written from the run folders (their summaries, configurations and results) and, for runs whose
+folders are not on this machine, from the member archive the report keeps next to its charts
+(docs/study/seed_members.json: each completed run's numbers with the sha256 of its configuration), so that
+an ensemble can grow over sessions whose run folders do not survive them.
 """
 from __future__ import annotations
 
@@ -46,16 +49,109 @@ MEASURES = {"broken_percent": "broken bonds, all bonds (%) (the seed's measure)"
             "far_per_100m": f"broken bonds more than {FAR:.0f} m from the front, wall zone excluded, per 100 m of front"}
 
 
-def run_experiments(runs: Path, jobs: int, parts=None) -> None:
-    """Run the plan's sweeps in its order (resumable: completed runs are reused); ``parts``: keys to run."""
+def run_experiments(runs: Path, jobs: int, parts=None, archive: Path | None = None) -> None:
+    """Run the plan's sweeps in its order (resumable: completed runs are reused); ``parts``: keys to run.
+
+    ``archive``: the member archive (see :func:`load_archive`); a run it holds for the point's present
+    configuration is not run again where ``runs`` has no folder of it (a session's run folders do not outlive
+    its machine; the archive is committed with the report). The guard is the configuration only: after a
+    change of the physics that leaves the configuration as it was, delete the records to run them again.
+    """
     from ..app.sweep import run_sweep
 
+    held = load_archive(archive) if archive is not None else {}
     for part in cplan.PARTS:
         if parts and part.key not in parts:
             continue
         for name in part.sweeps:
             print(f"[study] part {part.key}: {name}", file=sys.stderr)
-            run_sweep(cplan.SWEEP_DIR / f"{name}.toml", runs / name, jobs=jobs)
+            done = [rid for rid, cfg in point_configs(name) if archived_record(held, name, rid, cfg) is not None]
+            run_sweep(cplan.SWEEP_DIR / f"{name}.toml", runs / name, jobs=jobs, done_elsewhere=done)
+
+
+# --------------------------------------------------------------------------
+# the member archive: what each completed run says, kept with the report
+# --------------------------------------------------------------------------
+
+ARCHIVE_NAME = "seed_members.json"   # next to the report's charts (docs/study/)
+ARCHIVE_VERSION = 1
+
+
+def config_digest(cfg) -> str:
+    """sha256 of a validated configuration's TOML (Config.to_toml): an archived member stands for a point only
+    while the point's configuration is the one it ran."""
+    import hashlib
+
+    return hashlib.sha256(cfg.to_toml().encode()).hexdigest()
+
+
+def to_record(s: dict, cfg, git: dict | None = None) -> dict:
+    """A describe() result as JSON: the numbers only (no folder path), bands as [lo, hi, value] rows, the
+    profile as two lists, with the configuration's digest and the commit it ran at."""
+    out = {k: v for k, v in s.items() if k not in ("dir", "bands", "profile")
+           and (v is None or isinstance(v, (bool, int, float, str)))}
+    out["bands"] = [[lo, hi, float(v)] for (lo, hi), v in s.get("bands", {}).items()]
+    if "profile" in s:
+        out["profile"] = [np.asarray(s["profile"][0], float).round(6).tolist(),
+                          np.asarray(s["profile"][1], float).round(9).tolist()]
+    out["config_sha256"] = config_digest(cfg)
+    out["git_commit"] = (git or {}).get("commit", "unknown")
+    return out
+
+
+def from_record(r: dict) -> dict:
+    """The describe()-shaped member of an archived record (flagged ``archived``)."""
+    m = {k: v for k, v in r.items() if k not in ("bands", "profile")}
+    m["bands"] = {(lo, hi): v for lo, hi, v in r.get("bands", [])}
+    if "profile" in r:
+        m["profile"] = (np.asarray(r["profile"][0], float), np.asarray(r["profile"][1], float))
+    m["archived"] = True
+    return m
+
+
+def load_archive(path: Path | None) -> dict:
+    """{"<sweep>/<run id>": record} from the archive file; {} when there is none. A file of another format
+    version is an error naming the file (not silently ignored)."""
+    import json
+
+    if path is None or not Path(path).is_file():
+        return {}
+    data = json.loads(Path(path).read_text())
+    if data.get("version") != ARCHIVE_VERSION:
+        raise ValueError(f"{path}: member archive version {data.get('version')!r}, this code reads "
+                         f"{ARCHIVE_VERSION}")
+    return dict(data["members"])
+
+
+def save_archive(path: Path, members: dict) -> None:
+    """Write the archive (sorted keys, one member per line block) atomically."""
+    import json
+
+    from postprocess.runfolder import atomic_write_text
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    body = {"version": ARCHIVE_VERSION,
+            "about": "one record per completed run of the seed study (yade_scripts/studies/seed_sizes.py): the "
+                     "numbers the report reads, the sha256 of the run's configuration and its commit; written "
+                     "by the report, read where the run folders are gone",
+            "members": dict(sorted(members.items()))}
+    atomic_write_text(path, json.dumps(body, indent=1, sort_keys=False) + "\n")
+
+
+def archived_record(held: dict, sweep: str, run_id: str, cfg) -> dict | None:
+    """The archived record of ``sweep/run_id`` if it ran the configuration ``cfg``, else None."""
+    r = held.get(f"{sweep}/{run_id}")
+    return r if r is not None and r.get("config_sha256") == config_digest(cfg) else None
+
+
+def point_configs(name: str) -> list:
+    """[(run id, validated Config)] of one sweep of the plan, in the sweep's order."""
+    from glacier_setup.config import load_config
+
+    from ..app.sweep import expand, load_sweep
+
+    sw = load_sweep(cplan.SWEEP_DIR / f"{name}.toml")
+    return [(p["run_id"], load_config(sw["base"], [], extra=p["overrides"])) for p in expand(sw)]
 
 
 # --------------------------------------------------------------------------
@@ -107,30 +203,47 @@ def describe(run_dir: Path) -> dict | None:
     return s
 
 
-def collect(runs: Path) -> dict:
+def collect(runs: Path, archive: dict | None = None) -> dict:
     """{sweep: {point id: {"members": [describe(...)], "planned": n, "scale": m, "arm": str, "params": {...}}}}
-    for every sweep of the plan, its points taken from the sweep file (so a point without runs is there too)."""
-    from glacier_setup.config import load_config
+    for every sweep of the plan, its points taken from the sweep file (so a point without runs is there too).
 
+    A member comes from its run folder under ``runs`` when that is completed, else from ``archive`` ({key:
+    record}, :func:`load_archive`) when the archive holds it for the point's present configuration (flagged
+    ``archived``). Each member carries ``key`` ("<sweep>/<run id>") and ``record`` (its archive record).
+    """
     from ..app.sweep import expand, load_sweep
 
+    archive = archive or {}
     out = {}
     for part in cplan.PARTS:
         for name in part.sweeps:
             sw = load_sweep(cplan.SWEEP_DIR / f"{name}.toml")
             points: dict = {}
-            for p in expand(sw):
+            for p, (rid, cfg) in zip(expand(sw), point_configs(name)):
                 pid = cplan.point_id(p["run_id"])
                 if pid not in points:
-                    cfg = load_config(sw["base"], [], extra=p["overrides"])
                     points[pid] = dict(members=[], planned=0, scale=cfg.hidem_scale, arm=cplan.arm_of(cfg),
-                                       params=p["params"], cfg=cfg)
+                                       params=p["params"], cfg=cfg, stale=0)
                 points[pid]["planned"] += 1
-                d = runs / name / p["run_id"]
-                if (d / "manifest.json").is_file():
-                    got = describe(d)
-                    if got is not None:
-                        points[pid]["members"].append(got)
+                key = f"{name}/{rid}"
+                d = runs / name / rid
+                got = describe(d) if (d / "manifest.json").is_file() else None
+                if got is not None:
+                    from postprocess.runfolder import RunFolder
+
+                    folder = RunFolder(d)
+                    got["record"] = to_record(got, folder.config, folder.manifest.get("git"))
+                    if got["record"]["config_sha256"] != config_digest(cfg):   # a run of another configuration
+                        got = None
+                if got is None:
+                    rec = archived_record(archive, name, rid, cfg)
+                    if rec is None:
+                        points[pid]["stale"] += key in archive or (d / "manifest.json").is_file()
+                        continue
+                    got = from_record(rec)
+                    got["record"] = rec
+                got["key"] = key
+                points[pid]["members"].append(got)
             out[name] = points
     return out
 
@@ -674,10 +787,27 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
                              f"| {np.mean([m['us_per_particle_step'] for m in ms]):.2f} |")
         L += ["", f"All {len(every)} runs: {sum(m['wall_time_s'] for m in every) / 3600:.1f} core-hours of time "
                   "stepping.", ""]
+        L += provenance_lines(data)
     else:
         L += ["No run of the plan has been made yet.", ""]
     L += [MARK_END, ""]
     return L
+
+
+def provenance_lines(data: dict) -> list[str]:
+    """Where the members come from: run folders on this machine or the member archive, the commits they ran
+    at, and archived runs left out because their point's configuration has changed since."""
+    every = [m for pts in data.values() for p in pts.values() for m in p["members"]]
+    stale = sum(p.get("stale", 0) for pts in data.values() for p in pts.values())
+    n_arch = sum(bool(m.get("archived")) for m in every)
+    commits = sorted({str(m["record"].get("git_commit", "unknown"))[:7] for m in every if "record" in m})
+    out = [f"Members read from run folders on this machine: {len(every) - n_arch}; from the member archive "
+           f"(`docs/study/{ARCHIVE_NAME}`, runs of earlier sessions whose folders are gone): {n_arch}; "
+           f"commits they ran at: {', '.join(commits) or '-'}."]
+    if stale:
+        out[0] += (f" {stale} archived or present runs were left out: their point's configuration has changed "
+                   "since they ran (they run again).")
+    return out + [""]
 
 
 def baseline_check_lines(doc_dir: Path) -> list[str]:
@@ -718,13 +848,29 @@ def replace_block(doc_text: str, block: str) -> str:
     return doc_text.rstrip("\n") + "\n\n" + block
 
 
+def archive_path(doc: Path) -> Path:
+    """The member archive of the report ``doc``: next to its charts (docs/study/seed_members.json)."""
+    return doc.parent / "study" / ARCHIVE_NAME
+
+
 def write(doc: Path, runs: Path) -> None:
-    """Write (or replace) the seed block of ``doc`` from the runs under ``runs``."""
-    data = collect(runs)
+    """Write (or replace) the seed block of ``doc`` from the runs under ``runs`` and the member archive next to
+    it, and add every completed run under ``runs`` to that archive (an archived record of a configuration no
+    point has any more is kept, and reported, not deleted)."""
+    path = archive_path(doc)
+    held = load_archive(path)
+    data = collect(runs, held)
+    for pts in data.values():
+        for p in pts.values():
+            for m in p["members"]:
+                held[m["key"]] = m["record"]
+    if held:
+        save_archive(path, held)
     block = "\n".join(section(data, runs, doc.parent / "study")) + "\n"
     text = doc.read_text() if doc.exists() else "# The Bowdoin study, run here\n\n"
     doc.write_text(replace_block(text, block))
 
 
-__all__ = ["run_experiments", "describe", "collect", "section", "write", "replace_block", "size_fit",
+__all__ = ["run_experiments", "describe", "collect", "load_archive", "save_archive", "to_record", "from_record",
+           "config_digest", "section", "write", "replace_block", "size_fit",
            "trend_words", "seed_words", "difference_words", "exponent_difference", "SEED_EXPONENT"]
