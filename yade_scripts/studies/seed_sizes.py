@@ -95,7 +95,8 @@ def to_record(s: dict, cfg, git: dict | None = None) -> dict:
         out["profile"] = [np.asarray(s["profile"][0], float).round(6).tolist(),
                           np.asarray(s["profile"][1], float).round(9).tolist()]
     out["config_sha256"] = config_digest(cfg)
-    out["git_commit"] = (git or {}).get("commit", "unknown")
+    git = git or {}
+    out["git_commit"] = str(git.get("commit", "unknown")) + (" (local changes)" if git.get("dirty") else "")
     return out
 
 
@@ -794,13 +795,19 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     return L
 
 
+def short_commit(text: str) -> str:
+    """"4ca9311" of "4ca9311f... (local changes)", keeping the words after the hash."""
+    h, _, rest = str(text).partition(" ")
+    return h[:7] + (f" {rest}" if rest else "")
+
+
 def provenance_lines(data: dict) -> list[str]:
     """Where the members come from: run folders on this machine or the member archive, the commits they ran
     at, and archived runs left out because their point's configuration has changed since."""
     every = [m for pts in data.values() for p in pts.values() for m in p["members"]]
     stale = sum(p.get("stale", 0) for pts in data.values() for p in pts.values())
     n_arch = sum(bool(m.get("archived")) for m in every)
-    commits = sorted({str(m["record"].get("git_commit", "unknown"))[:7] for m in every if "record" in m})
+    commits = sorted({short_commit(m["record"].get("git_commit", "unknown")) for m in every if "record" in m})
     out = [f"Members read from run folders on this machine: {len(every) - n_arch}; from the member archive "
            f"(`docs/study/{ARCHIVE_NAME}`, runs of earlier sessions whose folders are gone): {n_arch}; "
            f"commits they ran at: {', '.join(commits) or '-'}."]
