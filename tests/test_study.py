@@ -97,7 +97,18 @@ def test_report_numbers_follow_the_ensembles(tmp_path):
     # missing and incomplete parts, with their costs from the plan
     assert "**Part 3 (the finer sizes, HiDEM Scale 3 and 2.5 m, both arms) is missing**: it waits for" in text
     assert "**Part 2b (the submarine undercuts on the baseline at Scale 5 m) is incomplete (2 of 5 runs)**" in text
-    assert "it needs 7.5 core-hours today (2 sessions of 3 h on 2 cores), 3.0 at the 2.5 x target" in text
+    # the fake plan's part 2b is one point "p" of 5 runs at 1.5 h; its members are at another point, so all
+    # 5 are left: 7.5 core-hours; with 2 of them at "p" 3 are left (4.5 core-hours, 1 session on 2 cores)
+    assert "its 5 runs left need 7.5 core-hours (2 sessions of 3 h on 2 cores; 7.5 for all 5)" in text
+    pc2b = next(pc for pc in fake_plan() if pc.part.key == "2b")
+    assert ss.missing_line(pc2b.part, [{"p": dict(point(5.0, [0.1, 0.12]), planned=5)}], pc2b) == (
+        f"**Part 2b ({pc2b.part.title}) is incomplete (2 of 5 runs)**: its remaining runs were not reached yet "
+        "(`make study-seed` goes on with them); its 3 runs left need 4.5 core-hours (1 session of 3 h on 2 "
+        "cores; 7.5 for all 5).")
+    n_runs = sum(len(p["members"]) for pts in data.values() for p in pts.values())
+    assert f"the runs done measured 3.30 us per particle-step over {n_runs} runs)" in text   # no point of the plan
+    data["ens_baseline_notch"]["front_depth=30"]["est_us"] = 10.0                             # one that has one
+    assert ss.measured_cost_words(data) == f"3.30 us per particle-step over {n_runs} runs, 0.33 x the estimate (median)"
     n = sum(len(p["members"]) for pts in data.values() for p in pts.values())
     assert f"All {n} runs: {n * 600 / 3600:.1f} core-hours of time stepping." in text
     for fig in ("seed_size_trend.png", "seed_notch_profile.png"):
@@ -117,11 +128,12 @@ def test_compute_plan_arithmetic_and_table():
                                          cplan.PointCost("s", "b", 3.5, "seed's words", 5, 60_000, 11000, 10.0, 2.0, 1.1)])
     assert pc.runs == 10 and pc.core_hours == pytest.approx(12.0) and pc.longest_run_hours == 2.0
     assert pc.wall_hours() == pytest.approx(6.0) and pc.sessions() == 2
-    assert pc.wall_hours(2.5) == pytest.approx(2.4) and pc.sessions(2.5) == 1
+    left = pc.left({pc.points[0].point: 2})
+    assert left.runs == pc.runs - 2 and left.core_hours == pytest.approx(pc.core_hours - 2 * pc.points[0].hours)
     assert pc.minimum_core_hours == pytest.approx(5 * 0.4 + 3 * 2.0)           # 3 members where a run > 1 h
     t = "\n".join(cplan.table([pc]))
-    assert "| 1 | the present size trend on the fixed strip, both arms | 10 | 12.0 | 4.8 | 2.0 | 2 | 1 | 8.0 |" in t
-    assert "| 1 | `s` | `b` | 3.5 | seed's words | 5 | 60000 | 1.1e+04 | 10.00 | 2.00 | 0.80 | 1.10 |" in t
+    assert "| 1 | the present size trend on the fixed strip, both arms | 10 | 12.0 | 2.0 | 2 | 8.0 | nothing |" in t
+    assert "| 1 | `s` | `b` | 3.5 | seed's words | 5 | 60000 | 1.1e+04 | 10.00 | 2.00 | 1.10 |" in t
 
 
 def test_compute_plan_of_a_sweep_uses_the_time_step_plan_and_hidem_checks_estimate(tmp_path):

@@ -7,12 +7,13 @@ seed, whose lattice origin shift changes the count by at most a column), its ste
 plan (glacier_setup.timeplan.plan: settling to fracture.after_time at its step, then the fracture phase)
 and its wall time from the measured cost per particle-step (glacier_setup.costs.estimate, the estimate
 ``hidem check`` prints: data/step_cost.csv, default physics, one thread). Core-hours per part follow
-as sum over points of members x particles x steps x cost; at the target of compiled engines the cost per
-particle-step is TARGET_SPEEDUP times lower (a target, not a measurement).
+as sum over points of members x particles x steps x cost (the cost measured with the compiled engines,
+the default).
 
-The machine: MACHINE_CORES cores, working sessions of SESSION_HOURS hours; runs are resumable across
-sessions (checkpoints every run.checkpoint_interval s of wall time; ``hidem sweep`` resumes them), so a run
-longer than a session continues in the next one.
+The machine: MACHINE_CORES cores, working sessions of SESSION_HOURS hours. A completed run outlasts its
+session in the report's member archive (docs/study/seed_members.json, seed_sizes.load_archive), so a part
+longer than a session grows over several; an interrupted run resumes from its checkpoint (every
+run.checkpoint_interval s of wall time, ``hidem sweep`` resumes it) on the machine that holds its folder.
 """
 from __future__ import annotations
 
@@ -24,7 +25,6 @@ ROOT = Path(__file__).resolve().parents[2]
 SWEEP_DIR = ROOT / "configs" / "sweeps"
 MACHINE_CORES = 2
 SESSION_HOURS = 3.0
-TARGET_SPEEDUP = 2.5
 #: a point whose one run costs more than this (hours) may stand with 3 members instead of 5
 COSTLY_RUN_HOURS = 1.0
 
@@ -63,7 +63,7 @@ PARTS = (
 @dataclass
 class PointCost:
     """One sweep point: its ``point`` id, ``scale`` (m), ``arm``, ``members``, ``particles``, ``steps``,
-    ``us`` (per particle-step), ``hours`` (one member, today), ``memory_gb`` (one member)."""
+    ``us`` (per particle-step), ``hours`` (one member), ``memory_gb`` (one member)."""
 
     sweep: str
     point: str
@@ -94,12 +94,18 @@ class PartCost:
     def longest_run_hours(self) -> float:
         return max((p.hours for p in self.points), default=0.0)
 
-    def wall_hours(self, speedup: float = 1.0) -> float:
+    def wall_hours(self) -> float:
         """Hours of the machine's wall time: the runs spread over its cores, never shorter than the longest."""
-        return max(self.core_hours / speedup / MACHINE_CORES, self.longest_run_hours / speedup)
+        return max(self.core_hours / MACHINE_CORES, self.longest_run_hours)
 
-    def sessions(self, speedup: float = 1.0) -> int:
-        return int(math.ceil(self.wall_hours(speedup) / SESSION_HOURS - 1e-9))
+    def sessions(self) -> int:
+        return int(math.ceil(self.wall_hours() / SESSION_HOURS - 1e-9))
+
+    def left(self, done: dict) -> "PartCost":
+        """The part's runs still to make, with ``done`` {point id: members completed} (a point not in it has
+        none)."""
+        pts = [PointCost(**{**p.__dict__, "members": max(0, p.members - done.get(p.point, 0))}) for p in self.points]
+        return PartCost(self.part, [p for p in pts if p.members])
 
     @property
     def minimum_core_hours(self) -> float:
@@ -158,29 +164,26 @@ def fmt_h(h: float) -> str:
 
 
 def table(costed: list[PartCost]) -> list[str]:
-    """Markdown: the parts (core-hours today and at the target; sessions on this machine), then every point."""
-    L = ["| part | what | runs | core-hours today | core-hours at 2.5 x (target) | longest run today (h) "
-         "| sessions of 3 h on 2 cores, today | sessions at 2.5 x (target) | with 3 members where a run > 1 h: "
-         "core-hours today | waits for |",
-         "|---|---|---|---|---|---|---|---|---|---|"]
+    """Markdown: the parts (core-hours; sessions on this machine), then every point."""
+    L = ["| part | what | runs | core-hours | longest run (h) | sessions of 3 h on 2 cores "
+         "| with 3 members where a run > 1 h: core-hours | waits for |",
+         "|---|---|---|---|---|---|---|---|"]
     total = total_min = 0.0
     for pc in costed:
         total += pc.core_hours
         total_min += pc.minimum_core_hours
         L.append(f"| {pc.part.key} | {pc.part.title} | {pc.runs} | {fmt_h(pc.core_hours)} | "
-                 f"{fmt_h(pc.core_hours / TARGET_SPEEDUP)} | {fmt_h(pc.longest_run_hours)} | {pc.sessions()} | "
-                 f"{pc.sessions(TARGET_SPEEDUP)} | {fmt_h(pc.minimum_core_hours)} | {pc.part.when or 'nothing'} |")
-    L.append(f"| all | | {sum(pc.runs for pc in costed)} | {fmt_h(total)} | {fmt_h(total / TARGET_SPEEDUP)} | | "
-             f"{sum(pc.sessions() for pc in costed)} | {sum(pc.sessions(TARGET_SPEEDUP) for pc in costed)} | "
-             f"{fmt_h(total_min)} | |")
+                 f"{fmt_h(pc.longest_run_hours)} | {pc.sessions()} | {fmt_h(pc.minimum_core_hours)} | "
+                 f"{pc.part.when or 'nothing'} |")
+    L.append(f"| all | | {sum(pc.runs for pc in costed)} | {fmt_h(total)} | | "
+             f"{sum(pc.sessions() for pc in costed)} | {fmt_h(total_min)} | |")
     L += ["", "| part | sweep | point | Scale (m) | arm | members | particles | steps | us per particle-step "
-              "| one run today (h) | one run at 2.5 x (h) | memory per run (GB) |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "| one run (h) | memory per run (GB) |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
     for pc in costed:
         for p in pc.points:
             L.append(f"| {pc.part.key} | `{p.sweep}` | `{p.point}` | {p.scale:g} | {p.arm} | {p.members} | "
-                     f"{p.particles} | {p.steps:.4g} | {p.us:.2f} | {p.hours:.2f} | {p.hours / TARGET_SPEEDUP:.2f} | "
-                     f"{p.memory_gb:.2f} |")
+                     f"{p.particles} | {p.steps:.4g} | {p.us:.2f} | {p.hours:.2f} | {p.memory_gb:.2f} |")
     return L
 
 

@@ -435,14 +435,16 @@ def missing_line(part, points_by_sweep: list[dict], cost) -> str | None:
     if part.when and done == 0:
         why = f"it waits for {part.when}"
     elif done == 0:
-        why = "not run yet (it can run now: `make study-seed`, resumable across sessions)"
+        why = "not run yet (it can run now: `make study-seed`; completed runs are kept across sessions)"
     else:
-        why = "its remaining runs were not reached yet (they resume with `make study-seed`)"
+        why = "its remaining runs were not reached yet (`make study-seed` goes on with them)"
     cost_txt = ""
     if cost is not None:
-        cost_txt = (f"; it needs {cplan.fmt_h(cost.core_hours)} core-hours today ({cost.sessions()} sessions of "
-                    f"{cplan.SESSION_HOURS:g} h on {cplan.MACHINE_CORES} cores), "
-                    f"{cplan.fmt_h(cost.core_hours / cplan.TARGET_SPEEDUP)} at the {cplan.TARGET_SPEEDUP:g} x target")
+        left = cost.left({pid: len(p["members"]) for pts in points_by_sweep for pid, p in pts.items()})
+        cost_txt = (f"; its {left.runs} runs left need {cplan.fmt_h(left.core_hours)} core-hours "
+                    f"({left.sessions()} session{'' if left.sessions() == 1 else 's'} of {cplan.SESSION_HOURS:g} h "
+                    f"on {cplan.MACHINE_CORES} cores; "
+                    f"{cplan.fmt_h(cost.core_hours)} for all {cost.runs})")
     state = "missing" if done == 0 else f"incomplete ({done} of {planned} runs)"
     return f"**Part {part.key} ({part.title}) is {state}**: {why}{cost_txt}."
 
@@ -662,6 +664,10 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     costed = cplan.plan() if costed is None else costed
     layout = strip_layout() if layout is None else layout
     cost_of = {pc.part.key: pc for pc in costed}
+    for pc in costed:   # each point's estimated cost, for the measured-against-estimate words
+        for pt in pc.points:
+            if pt.point in data.get(pt.sweep, {}):
+                data[pt.sweep][pt.point]["est_us"] = pt.us
     n_done = sum(_done(pts)[0] for pts in data.values())
     n_planned = sum(_done(pts)[1] for pts in data.values())
     L = [MARK_BEGIN, "## The seed's two findings, tested in ensembles", "",
@@ -686,12 +692,12 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += ["### Compute plan", "",
           f"Core-hours per part from each sweep's runs: particles from the configuration, steps from the time-step "
           f"plan (`glacier_setup.timeplan.plan`), cost per particle-step from the step benchmark "
-          f"(`glacier_setup.costs.estimate`, the estimate `hidem check` prints; the single-run study measured "
-          f"10-17 us on the shared machine, close to it), one thread per run. The machine: {cplan.MACHINE_CORES} "
-          f"cores, working sessions of about {cplan.SESSION_HOURS:g} h, runs resumable across sessions "
-          f"(checkpoints every 300 s of wall time). The {cplan.TARGET_SPEEDUP:g} x column is a target (compiled "
-          "engines being built), not a measurement. The parts are ordered so that each finished part answers "
-          "its question on its own.", ""]
+          f"(`glacier_setup.costs.estimate`, the estimate `hidem check` prints, compiled engines; the runs done "
+          f"measured {measured_cost_words(data)}), one thread per run. The machine: {cplan.MACHINE_CORES} "
+          f"cores, working sessions of about {cplan.SESSION_HOURS:g} h; a completed run is kept across sessions "
+          f"in the member archive (`docs/study/{ARCHIVE_NAME}`), an interrupted one resumes from its checkpoint "
+          "(every 300 s of wall time) where its folder is. The parts are ordered so that each finished part "
+          "answers its question on its own.", ""]
     L += [f"* Part {pc.part.key}: {pc.part.question}" for pc in costed] + [""]
     L += cplan.table(costed) + [""]
     if layout:
@@ -793,6 +799,21 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
         L += ["No run of the plan has been made yet.", ""]
     L += [MARK_END, ""]
     return L
+
+
+def measured_cost_words(data: dict) -> str:
+    """The runs done's cost per particle-step against the estimate of their points, as words."""
+    ratios = [m["us_per_particle_step"] / p["est_us"] for pts in data.values() for p in pts.values()
+              for m in p["members"] if p.get("est_us") and m.get("us_per_particle_step")]
+    us = [m["us_per_particle_step"] for pts in data.values() for p in pts.values() for m in p["members"]
+          if m.get("us_per_particle_step")]
+    if not us:
+        return "nothing yet"
+    span = f"{min(us):.2f}" if f"{min(us):.2f}" == f"{max(us):.2f}" else f"{min(us):.2f}-{max(us):.2f}"
+    out = f"{span} us per particle-step over {len(us)} runs"
+    if ratios:
+        out += f", {np.median(ratios):.2f} x the estimate (median)"
+    return out
 
 
 def short_commit(text: str) -> str:
