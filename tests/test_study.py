@@ -128,7 +128,7 @@ def test_compute_plan_arithmetic_and_table():
                                          cplan.PointCost("s", "b", 3.5, "seed's words", 5, 60_000, 11000, 10.0, 2.0, 1.1)])
     assert pc.runs == 10 and pc.core_hours == pytest.approx(12.0) and pc.longest_run_hours == 2.0
     assert pc.wall_hours() == pytest.approx(6.0) and pc.sessions() == 2
-    left = pc.left({pc.points[0].point: 2})
+    left = pc.left({("s", "a"): 2, ("other sweep", "b"): 5})          # the other sweep's "b" is not this "b"
     assert left.runs == pc.runs - 2 and left.core_hours == pytest.approx(pc.core_hours - 2 * pc.points[0].hours)
     assert pc.minimum_core_hours == pytest.approx(5 * 0.4 + 3 * 2.0)           # 3 members where a run > 1 h
     t = "\n".join(cplan.table([pc]))
@@ -225,8 +225,12 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     back = ss.from_record(held["ens_baseline_notch/front_depth=30_r0"])
     assert back["archived"] and back["broken_percent"] == 0.45 and back["prefracture_peak"] == 1.6
     assert back["bands"] == m["bands"] and np.allclose(back["profile"][1], m["profile"][1], rtol=1e-6)
-    data = ss.collect(tmp_path / "no-runs", held)
+    running = tmp_path / "runs" / "ens_baseline_notch" / "front_depth=10_r0"   # a run in progress: not stale
+    running.mkdir(parents=True)
+    (running / "manifest.json").write_text('{"status": "running", "completed": false}')
+    data = ss.collect(tmp_path / "runs", held)
     notch = data["ens_baseline_notch"]
+    assert notch["front_depth=10"]["members"] == [] and notch["front_depth=10"]["stale"] == 0
     assert [x["broken_percent"] for x in notch["front_depth=30"]["members"]] == [0.45]
     assert notch["front_depth=20"]["members"] == [] and notch["front_depth=20"]["stale"] == 1
     text = "\n".join(ss.provenance_lines(data))

@@ -102,9 +102,10 @@ class PartCost:
         return int(math.ceil(self.wall_hours() / SESSION_HOURS - 1e-9))
 
     def left(self, done: dict) -> "PartCost":
-        """The part's runs still to make, with ``done`` {point id: members completed} (a point not in it has
-        none)."""
-        pts = [PointCost(**{**p.__dict__, "members": max(0, p.members - done.get(p.point, 0))}) for p in self.points]
+        """The part's runs still to make, with ``done`` {(sweep, point id): members completed} (a point not in
+        it has none)."""
+        pts = [PointCost(**{**p.__dict__, "members": max(0, p.members - done.get((p.sweep, p.point), 0))})
+               for p in self.points]
         return PartCost(self.part, [p for p in pts if p.members])
 
     @property

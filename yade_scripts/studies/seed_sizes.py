@@ -229,17 +229,18 @@ def collect(runs: Path, archive: dict | None = None) -> dict:
                 key = f"{name}/{rid}"
                 d = runs / name / rid
                 got = describe(d) if (d / "manifest.json").is_file() else None
+                stale = False
                 if got is not None:
                     from postprocess.runfolder import RunFolder
 
                     folder = RunFolder(d)
                     got["record"] = to_record(got, folder.config, folder.manifest.get("git"))
                     if got["record"]["config_sha256"] != config_digest(cfg):   # a run of another configuration
-                        got = None
+                        got, stale = None, True
                 if got is None:
                     rec = archived_record(archive, name, rid, cfg)
                     if rec is None:
-                        points[pid]["stale"] += key in archive or (d / "manifest.json").is_file()
+                        points[pid]["stale"] += stale or key in archive
                         continue
                     got = from_record(rec)
                     got["record"] = rec
@@ -427,7 +428,8 @@ def _done(points: dict) -> tuple[int, int]:
 
 
 def missing_line(part, points_by_sweep: list[dict], cost) -> str | None:
-    """"missing" / "incomplete" and why, for a part whose points lack members; None when complete."""
+    """"missing" / "incomplete" and why, for a part whose points lack members; None when complete.
+    ``points_by_sweep``: the collected points of each of ``part.sweeps``, in that order."""
     done = sum(_done(p)[0] for p in points_by_sweep)
     planned = sum(_done(p)[1] for p in points_by_sweep)
     if planned and done >= planned:
@@ -440,7 +442,8 @@ def missing_line(part, points_by_sweep: list[dict], cost) -> str | None:
         why = "its remaining runs were not reached yet (`make study-seed` goes on with them)"
     cost_txt = ""
     if cost is not None:
-        left = cost.left({pid: len(p["members"]) for pts in points_by_sweep for pid, p in pts.items()})
+        left = cost.left({(sweep, pid): len(p["members"])
+                          for sweep, pts in zip(part.sweeps, points_by_sweep) for pid, p in pts.items()})
         cost_txt = (f"; its {left.runs} runs left need {cplan.fmt_h(left.core_hours)} core-hours "
                     f"({left.sessions()} session{'' if left.sessions() == 1 else 's'} of {cplan.SESSION_HOURS:g} h "
                     f"on {cplan.MACHINE_CORES} cores; "
