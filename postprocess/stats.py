@@ -154,6 +154,24 @@ def clopper_pearson(k: int, n: int, level: float = LEVEL) -> tuple[float, float]
     return lo, hi
 
 
+def odds_ratio_interval(k_a: int, n_a: int, k_b: int, n_b: int, level: float = LEVEL) -> tuple[float, float, float]:
+    """(odds ratio, lo, hi) of "b happens more often than a", from k_a of n_a and k_b of n_b trials.
+
+    The conditional maximum-likelihood odds ratio of the 2 x 2 table [[k_b, n_b - k_b], [k_a, n_a - k_a]] and
+    its exact conditional interval (the one that inverts Fisher's exact test; Fisher 1935, J. R. Stat. Soc. 98,
+    39; scipy.stats.contingency.odds_ratio). The interval excludes 1 where Fisher's two-sided test rejects
+    "equally often" at 1 - level: 4 of 4 against 0 of 4 does (p = 2/70), 1 of 4 against 0 of 4 does not.
+    """
+    from scipy.stats.contingency import odds_ratio
+
+    for k, n, side in ((k_a, n_a, "a"), (k_b, n_b, "b")):
+        if not (0 <= k <= n and n >= 1):
+            raise ValueError(f"odds_ratio_interval needs 0 <= k <= n and n >= 1 on side {side}, got k = {k}, n = {n}")
+    r = odds_ratio([[k_b, n_b - k_b], [k_a, n_a - k_a]])
+    ci = r.confidence_interval(level)
+    return float(r.statistic), float(ci.low), float(ci.high)
+
+
 def satterthwaite_dof(coefficients, variances, dofs) -> float:
     """nu = (sum c_i^2 v_i)^2 / sum (c_i^2 v_i)^2 / nu_i: the degrees of freedom of a linear combination
     sum c_i y_i of independent estimates with estimated variances v_i on nu_i degrees of freedom each."""

@@ -119,3 +119,22 @@ def test_clopper_pearson_matches_its_closed_forms_and_tables():
         assert stats.clopper_pearson(k, 7)[0] == pytest.approx(1 - stats.clopper_pearson(7 - k, 7)[1], abs=1e-12)
     with pytest.raises(ValueError, match="k = 3, n = 2"):
         stats.clopper_pearson(3, 2)
+
+
+def test_odds_ratio_interval_excludes_one_exactly_where_fishers_test_rejects():
+    """Fisher's exact test of 4 of 4 against 0 of 4: the only tables as extreme are the two all-or-none ones,
+    p = 2 / C(8, 4) = 2/70 = 0.029 < 0.05, so the 95 % interval of the odds ratio lies above 1; 1 of 4 against
+    0 of 4 has p = 1 and its interval contains 1; swapping the sides inverts the interval."""
+    from math import comb
+
+    from scipy.stats import fisher_exact
+
+    assert fisher_exact([[4, 0], [0, 4]]).pvalue == pytest.approx(2 / comb(8, 4))
+    o, lo, hi = stats.odds_ratio_interval(0, 4, 4, 4)
+    assert o == float("inf") and lo > 1 and hi == float("inf")
+    o, lo, hi = stats.odds_ratio_interval(0, 4, 1, 4)
+    assert lo < 1 < hi
+    o2, lo2, hi2 = stats.odds_ratio_interval(1, 4, 0, 4)
+    assert lo2 == pytest.approx(1 / hi, rel=1e-6) if hi != float("inf") else lo2 == 0.0
+    with pytest.raises(ValueError, match="side b, got k = 5, n = 4"):
+        stats.odds_ratio_interval(0, 4, 5, 4)

@@ -239,3 +239,15 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     path.write_text('{"version": 99, "members": {}}')
     with pytest.raises(ValueError, match="version 99"):
         ss.load_archive(path)
+
+
+def test_how_often_a_run_breaks_any_bond_is_read_from_the_odds_ratio_interval():
+    """4 of 4 runs with the notch broke bonds, 0 of 4 without: Fisher's exact p = 2/70 < 0.05, so the report
+    says a run with the change breaks bonds more often; 1 of 4 against 0 of 4 gives no verdict; every run of
+    both sides breaking (or none) adds no such line."""
+    line = ss.any_break_words([0.0] * 4, [0.47, 0.42, 0.46, 2.46])
+    assert "4 of 4 with the change against 0 of 4 without it" in line and "breaks bonds more often" in line
+    assert "no difference at 95 %" in ss.any_break_words([0.0] * 4, [0.01, 0.0, 0.0, 0.0])
+    assert ss.any_break_words([0.0] * 4, [0.0] * 4) is None and ss.any_break_words([1.0] * 3, [2.0] * 3) is None
+    lines = ss.difference_lines(dict(members=[member(0.0)] * 4), dict(members=[member(0.5)] * 4))
+    assert any("runs that broke any bond" in ln for ln in lines)

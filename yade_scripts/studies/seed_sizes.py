@@ -348,7 +348,27 @@ def difference_lines(base: dict, point: dict) -> list[str]:
         a, b = member_values(base, key), member_values(point, key)
         if a and b:
             out.append(difference_words(stats.welch_interval(a, b), words, members=(a, b)))
+            if key == "broken_percent":
+                line = any_break_words(a, b)
+                if line:
+                    out.append(line)
     return out
+
+
+def any_break_words(a: list, b: list) -> str | None:
+    """How often a run breaks any bond, b against a: counts of members with a non-zero value and the exact
+    conditional odds-ratio interval (postprocess.stats.odds_ratio_interval), read from the interval. None when
+    no member of either side broke any (difference_words bounds that case) or every member of both did."""
+    from postprocess.stats import odds_ratio_interval
+
+    ka, kb = sum(v > 0 for v in a), sum(v > 0 for v in b)
+    if ka + kb == 0 or (ka == len(a) and kb == len(b)):
+        return None
+    orat, lo, hi = odds_ratio_interval(ka, len(a), kb, len(b))
+    verdict = ("a run with the change breaks bonds more often" if lo > 1 else
+               "a run with the change breaks bonds less often" if hi < 1 else "no difference at 95 %")
+    return (f"runs that broke any bond: {kb} of {len(b)} with the change against {ka} of {len(a)} without it, odds "
+            f"ratio {orat:.3g} [{lo:.3g}, {hi:.3g}] (exact conditional, 95 %): {verdict}")
 
 
 def exponent_difference(a, b):
