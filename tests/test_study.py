@@ -214,8 +214,7 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     flagged archived; collect() uses an archived record only for the point's present configuration
     (sha256 of its TOML): a record of another configuration is left out and counted, and a run already
     held is not run again (run_experiments passes it as done elsewhere)."""
-    rid = ss.point_configs("ens_baseline_notch")
-    (rid30, cfg30), = [(r, c) for r, c in rid if r == "front_depth=30_r0"]
+    cfg30, = [c for p, c in ss.point_configs("ens_baseline_notch") if p["run_id"] == "front_depth=30_r0"]
     m = member(0.45, far=3.0, seed=0, pre=1.6)
     rec = ss.to_record(m, cfg30, {"commit": "abc1234def"})
     path = tmp_path / "study" / ss.ARCHIVE_NAME

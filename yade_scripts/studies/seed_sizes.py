@@ -65,7 +65,8 @@ def run_experiments(runs: Path, jobs: int, parts=None, archive: Path | None = No
             continue
         for name in part.sweeps:
             print(f"[study] part {part.key}: {name}", file=sys.stderr)
-            done = [rid for rid, cfg in point_configs(name) if archived_record(held, name, rid, cfg) is not None]
+            done = [p["run_id"] for p, cfg in point_configs(name)
+                    if archived_record(held, name, p["run_id"], cfg) is not None]
             run_sweep(cplan.SWEEP_DIR / f"{name}.toml", runs / name, jobs=jobs, done_elsewhere=done)
 
 
@@ -146,13 +147,13 @@ def archived_record(held: dict, sweep: str, run_id: str, cfg) -> dict | None:
 
 
 def point_configs(name: str) -> list:
-    """[(run id, validated Config)] of one sweep of the plan, in the sweep's order."""
+    """[(expanded sweep point, validated Config)] of one sweep of the plan, in the sweep's order."""
     from glacier_setup.config import load_config
 
     from ..app.sweep import expand, load_sweep
 
     sw = load_sweep(cplan.SWEEP_DIR / f"{name}.toml")
-    return [(p["run_id"], load_config(sw["base"], [], extra=p["overrides"])) for p in expand(sw)]
+    return [(p, load_config(sw["base"], [], extra=p["overrides"])) for p in expand(sw)]
 
 
 # --------------------------------------------------------------------------
@@ -212,16 +213,14 @@ def collect(runs: Path, archive: dict | None = None) -> dict:
     record}, :func:`load_archive`) when the archive holds it for the point's present configuration (flagged
     ``archived``). Each member carries ``key`` ("<sweep>/<run id>") and ``record`` (its archive record).
     """
-    from ..app.sweep import expand, load_sweep
-
     archive = archive or {}
     out = {}
     for part in cplan.PARTS:
         for name in part.sweeps:
-            sw = load_sweep(cplan.SWEEP_DIR / f"{name}.toml")
             points: dict = {}
-            for p, (rid, cfg) in zip(expand(sw), point_configs(name)):
-                pid = cplan.point_id(p["run_id"])
+            for p, cfg in point_configs(name):
+                rid = p["run_id"]
+                pid = cplan.point_id(rid)
                 if pid not in points:
                     points[pid] = dict(members=[], planned=0, scale=cfg.hidem_scale, arm=cplan.arm_of(cfg),
                                        params=p["params"], cfg=cfg, stale=0)
