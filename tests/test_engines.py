@@ -100,6 +100,17 @@ def test_o_run_and_o_step_advance_the_same_whole_model(engines):
     assert a["series_samples"] > 10
 
 
+def test_an_engines_pause_returns_after_its_whole_step():
+    """An engine that asks for a pause at step 300 of a 1000-step advance (YADE's own loop) ends the advance
+    after that whole step: iter = 301, the last engine of the step (0.2 s long, after NewtonIntegrator) has
+    finished when advance() returns, and nothing moves afterwards (0 m, exactly). YADE's O.pause() reports the
+    loop stopped while the step is still running, which let the runner race the step at the phase switch."""
+    r = run_experiment("engine_pause", at_step=300, slow_s=0.2, steps=1000)
+    assert r["asked"] == 300
+    assert r["iter"] == r["iter_later"] == 301 and r["slow_done_at_return"]
+    assert r["moved_after_return"] == 0.0 and not r["running"]
+
+
 @pytest.mark.slow   # a minute: 500 writes of 10,000 bodies (the Python engines' state layer)
 def test_bulk_writes_do_not_leak():
     """500 bulk velocity writes of 10,000 bodies: resident memory grows < 20 MB, reference counts come back.

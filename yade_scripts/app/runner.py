@@ -12,7 +12,10 @@
    at ``fracture.after_time``, the series every ``series_interval`` and the
    frames every ``output_interval``; between chunks the runner updates the
    progress display and the manifest, writes checkpoints and reacts to
-   signals; the final frame is written after the last step;
+   signals (a signal ends the run after the chunk in progress, at most about
+   a second later: YADE's loop is never paused from outside, see
+   :meth:`yade_scripts.model.scene.Simulation.advance`); the final frame is
+   written after the last step;
 4. watches for numerical failure (NaN, runaway speed, particles leaving the
    domain): saves the frames so far plus the last good state, marks the run
    ``failed`` with a reason and a hint, exit code 3;
@@ -140,7 +143,7 @@ def _logger(run_dir: Path, quiet: bool) -> logging.Logger:
 
 
 class _Signals:
-    """Turn SIGTERM/SIGINT into a flag the time loop checks between steps."""
+    """Turn SIGTERM/SIGINT into a flag the time loop checks between chunks."""
 
     def __init__(self):
         self.received = None

@@ -233,6 +233,9 @@ class Simulation(ModelPlan):
         Load this ``O.save`` file instead of building (:mod:`yade_scripts.model.checkpoint` restores the rest).
     """
 
+    #: advance() is running YADE's own loop (O.run), so an engine's pause is YADE's stop target (request_pause)
+    _looping = False
+
     def __init__(self, cfg: Config, packing: Packing, dt: float | None = None, track_energy: bool = False,
                  log=None, periodic_cell=None, scene_file=None):
         global _CURRENT
@@ -422,12 +425,27 @@ class Simulation(ModelPlan):
     def advance(self, n: int = 1, stop=None) -> None:
         """``n`` steps of the whole model (every engine of ``O.engines``).
 
-        Small counts step in this thread (``O.step()``); larger ones run YADE's
-        own loop (``O.run(n)``) while this thread polls it every 2 ms (``O.run(n,
-        True)`` waits in steps of 40 ms), pausing it early when ``stop()`` turns
-        true (a signal arrived) or when a model engine asked for a pause (the
-        phase switch, for the runner). Both run the same engines. A failure
-        raised by a model engine (UnstableError, ...) is re-raised as itself.
+        Small counts step in this thread (``O.step()``, checking ``stop()``
+        after every step); larger ones run YADE's own loop (``O.run(n)``) while
+        this thread polls it every 2 ms (``O.run(n, True)`` waits in steps of
+        40 ms). Both run the same engines. A model engine that asks for a pause
+        (the phase switch, for the runner: :meth:`request_pause`) ends the
+        advance after the step it runs in; ``stop()`` (a signal arrived) ends
+        the ``O.step()`` form after the current step and the loop form at the
+        end of its ``n`` steps. A failure raised by a model engine
+        (UnstableError, ...) is re-raised as itself.
+
+        Why the loop form is never paused from outside: YADE 2023.02a's
+        ``O.pause()`` only clears the loop's flag (core/ThreadRunner.cpp,
+        ``ThreadRunner::stop``), and ``O.running``/``O.wait()`` read that flag, so
+        they report the loop stopped while its thread is still inside the step.
+        Whatever this thread did next (draining the broken bonds, writing a
+        checkpoint, starting the next ``O.run``) raced that step: a run's breaks
+        could be lost from the damped pairs and its trajectory depended on the
+        timing. The pause asked for by an engine is instead YADE's own stop
+        target, ``O.stopAtIter`` = this step + 1, which YADE checks after the
+        whole step (core/SimulationFlow.cpp, ``singleAction``), and the loop's
+        flag then falls only once the step is complete.
         """
         self.state.invalidate()
         self.pause_requested = False
@@ -440,18 +458,18 @@ class Simulation(ModelPlan):
                 for _ in range(n):
                     O.step()
                     if self.pause_requested or (stop is not None and stop()):
+                        stopped = not self.pause_requested
                         break
             else:
+                self._looping = True
                 O.run(int(n))
                 while O.running:
                     time.sleep(0.002)
-                    if stop is not None and stop():
-                        stopped = True
-                        O.pause()
                 O.wait()
         except RuntimeError:
             pass  # YADE's report of a failing engine; the failure itself is raised below
         finally:
+            self._looping = False
             self.state.invalidate()
             _loud_report()
         # O.wait() does not re-raise an engine's exception once the loop has already stopped: look ourselves
@@ -463,9 +481,11 @@ class Simulation(ModelPlan):
                                "this advance: an engine failed (see YADE's messages above)")
 
     def request_pause(self) -> None:
-        """Called by an engine: end the current advance() after this step."""
+        """Called by an engine (in YADE's loop thread, during step ``O.iter``): end the current advance() after this
+        step. In YADE's loop that is its stop target ``O.stopAtIter`` (see :meth:`advance` for why not ``O.pause()``)."""
         self.pause_requested = True
-        self.O.pause()
+        if self._looping:
+            self.O.stopAtIter = self.O.iter + 1
 
     def set_dt(self, dt: float) -> None:
         """Change the time step (s) and emit ``step_changed`` (the engines that follow simulated time re-plan)."""

@@ -991,6 +991,53 @@ def advance_path(config_path: str = "configs/bench_block.toml", overrides=(), st
                 series_samples=len(sim.series.data["time"]))
 
 
+def engine_pause(config_path: str = "configs/bench_block.toml", overrides=(), at_step: int = 300,
+                 slow_s: float = 0.2, steps: int = 1000) -> dict:
+    """An engine asks for a pause (as the phase switch does for the runner) at step ``at_step`` of an advance
+    long enough for YADE's own loop (O.run), and the last engine of that step (after NewtonIntegrator) takes
+    ``slow_s`` seconds of wall time. Returns the step advance() stopped at, whether the slow engine had
+    finished its step when advance() returned, and the positions right then and after a moment.
+
+    advance() must return only after the whole step: iter == at_step + 1, the slow engine done, nothing moving
+    afterwards. (With ``O.pause()`` from the engine YADE's loop reports itself stopped at once and advance()
+    returned while the step was still running.)
+    """
+    import builtins
+    import time as _time
+
+    from glacier_setup.packing import build_packing
+
+    cfg = load_config(config_path, list(overrides))
+    sim = _sim(cfg, build_packing(cfg))
+    O, w = sim.O, sim.w
+    seen = dict(asked=None, slow_done=False)
+
+    def ask():
+        if O.iter == at_step:
+            seen["asked"] = O.iter
+            sim.request_pause()
+
+    def slow():
+        if O.iter == at_step:
+            _time.sleep(slow_s)
+            seen["slow_done"] = True
+
+    builtins._hidem_pause_probe = dict(ask=ask, slow=slow)
+    O.engines = ([w.PyRunner(iterPeriod=1, command="import builtins; builtins._hidem_pause_probe['ask']()",
+                             label="probe_ask")] + list(O.engines)
+                 + [w.PyRunner(iterPeriod=1, command="import builtins; builtins._hidem_pause_probe['slow']()",
+                               label="probe_slow")])
+    sim.advance(int(steps))
+    returned_iter, done_at_return = sim.iter, seen["slow_done"]
+    sim.state.invalidate()
+    pos0 = sim.state.get().pos.copy()
+    _time.sleep(2 * slow_s)
+    sim.state.invalidate()
+    return dict(asked=seen["asked"], iter=returned_iter, slow_done_at_return=done_at_return,
+                iter_later=sim.iter, moved_after_return=float(np.abs(sim.state.get().pos - pos0).max()),
+                stop_at_iter_after=int(O.stopAtIter), running=bool(O.running))
+
+
 #: the Python engines' settings that make them act every step, as the compiled engines do
 PYTHON_EVERY_STEP = ["damping.interval=1", "fracture.check_interval=1", "drag.update_interval=1",
                      "buoyancy.update_interval=1", "damping.pairs_interval=1", "bed.update_interval=1"]
@@ -1074,6 +1121,7 @@ def engine_order(config_path: str = "configs/bench_block.toml", overrides=()) ->
 EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
                                        collision, hidem_pair, drag_decay, buoyancy_rise, bed_spring, drag_profile, bond_pull, bond_rotate,
                                        notched_plate, long_stability, scene_bonds, state_layer_leak, advance_path, engine_order,
+                                       engine_pause,
                                        trajectory, hidem_case,
                                        shear_slip, rigid_rotation)}
 
