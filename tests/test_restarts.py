@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, hidem, sets
+from yade_scripts.model.revision import MODEL_REVISION
 
 pytestmark = pytest.mark.yade
 
@@ -136,6 +137,7 @@ def test_a_branch_starts_from_another_runs_checkpoint(tmp_path):
     np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=1e-8)
     m = json.loads((branch / "manifest.json").read_text())
     assert m["parent"]["folder"] == str(settled.resolve()) and "fracture.strain_threshold" in m["parent"]["changed"]
+    assert m["model_revision"] == MODEL_REVISION   # the parent ran this code too
     r = hidem("run", BLOCK, "--from", settled, "--out", tmp_path / "other", "--set", "particles.diameter=2.5")
     assert r.returncode == 2 and "particles.diameter" in r.stderr
 

@@ -216,7 +216,7 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     held is not run again (run_experiments passes it as done elsewhere)."""
     cfg30, = [c for p, c in ss.point_configs("ens_baseline_notch") if p["run_id"] == "front_depth=30_r0"]
     m = member(0.45, far=3.0, seed=0, pre=1.6)
-    rec = ss.to_record(m, cfg30, {"commit": "abc1234def"})
+    rec = ss.to_record(m, cfg30, {"commit": "abc1234def"}, model_revision=2)
     path = tmp_path / "study" / ss.ARCHIVE_NAME
     ss.save_archive(path, {"ens_baseline_notch/front_depth=30_r0": rec,
                            "ens_baseline_notch/front_depth=20_r0": dict(rec, config_sha256="0" * 64)})
@@ -238,6 +238,39 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     path.write_text('{"version": 99, "members": {}}')
     with pytest.raises(ValueError, match="version 99"):
         ss.load_archive(path)
+
+
+def test_member_archive_leaves_out_runs_an_older_model_revision_may_have_computed_differently(tmp_path):
+    """Model revision 2 fixed the race of the phase switch's pause with that step's bond breaks. A record of
+    revision 1 (or of none: records before the key) stands only if no bond broke in it; one that broke bonds
+    is left out, counted apart from a changed configuration, and named in the provenance line; a record of the
+    present revision stands whatever it broke; a record of a revision newer than the code does not."""
+    from yade_scripts.model import revision
+
+    assert revision.MODEL_REVISION == 2
+    configs = {p["run_id"]: c for p, c in ss.point_configs("ens_baseline_notch")}
+    old_broke = ss.to_record(dict(member(0.45), broken_bonds=790), configs["front_depth=30_r0"], {"commit": "a1"},
+                              model_revision=1)
+    old_broke.pop("model_revision")          # written before the key existed: revision 1
+    old_none = ss.to_record(dict(member(0.0), broken_bonds=0), configs["front_depth=10_r0"], {"commit": "a1"},
+                             model_revision=1)
+    old_none["model_revision"] = 1
+    new_broke = ss.to_record(dict(member(0.5), broken_bonds=800), configs["front_depth=30_r1"], {"commit": "b2"},
+                             model_revision=2)
+    future = dict(new_broke, model_revision=3)
+    held = {"ens_baseline_notch/front_depth=30_r0": old_broke, "ens_baseline_notch/front_depth=10_r0": old_none,
+            "ens_baseline_notch/front_depth=30_r1": new_broke, "ens_baseline_notch/front_depth=20_r0":
+            dict(future, config_sha256=ss.config_digest(configs["front_depth=20_r0"]))}
+    data = ss.collect(tmp_path / "runs", held)["ens_baseline_notch"]
+    assert [m["broken_bonds"] for m in data["front_depth=30"]["members"]] == [800]
+    assert data["front_depth=30"]["stale_revision"] == 1 and data["front_depth=30"]["stale"] == 0
+    assert [m["broken_bonds"] for m in data["front_depth=10"]["members"]] == [0]
+    assert data["front_depth=20"]["members"] == [] and data["front_depth=20"]["stale_revision"] == 1
+    text = "\n".join(ss.provenance_lines({"ens_baseline_notch": data}))
+    assert "2 archived or present runs were left out: an older model revision" in text
+    assert "1 members ran at an older model revision" in text and "runs that broke no bond" in text
+    ok, why = revision.still_valid(3, {"broken_bonds": 0})
+    assert not ok and "newer" in why
 
 
 def test_how_often_a_run_breaks_any_bond_is_read_from_the_odds_ratio_interval():

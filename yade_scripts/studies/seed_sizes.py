@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..model import revision
 from . import plan as cplan
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -86,9 +87,10 @@ def config_digest(cfg) -> str:
     return hashlib.sha256(cfg.to_toml().encode()).hexdigest()
 
 
-def to_record(s: dict, cfg, git: dict | None = None) -> dict:
+def to_record(s: dict, cfg, git: dict | None = None, *, model_revision: int) -> dict:
     """A describe() result as JSON: the numbers only (no folder path), bands as [lo, hi, value] rows, the
-    profile as two lists, with the configuration's digest and the commit it ran at."""
+    profile as two lists, with the configuration's digest, the commit it ran at and the model revision that
+    stepped it (:mod:`yade_scripts.model.revision`; a run folder's manifest says which)."""
     out = {k: v for k, v in s.items() if k not in ("dir", "bands", "profile")
            and (v is None or isinstance(v, (bool, int, float, str)))}
     out["bands"] = [[lo, hi, float(v)] for (lo, hi), v in s.get("bands", {}).items()]
@@ -98,7 +100,18 @@ def to_record(s: dict, cfg, git: dict | None = None) -> dict:
     out["config_sha256"] = config_digest(cfg)
     git = git or {}
     out["git_commit"] = str(git.get("commit", "unknown")) + (" (local changes)" if git.get("dirty") else "")
+    out["model_revision"] = int(model_revision)
     return out
+
+
+def record_stands(rec: dict, cfg) -> tuple[bool, str]:
+    """Whether a member's record stands for a point of configuration ``cfg`` with this code: the same
+    configuration (sha256) and a model revision whose later fixes cannot have changed it
+    (:func:`yade_scripts.model.revision.still_valid`); else why not."""
+    if rec.get("config_sha256") != config_digest(cfg):
+        return False, "configuration"
+    ok, why = revision.still_valid(rec.get("model_revision", 1), rec)
+    return ok, ("" if ok else "revision")
 
 
 def from_record(r: dict) -> dict:
@@ -141,9 +154,10 @@ def save_archive(path: Path, members: dict) -> None:
 
 
 def archived_record(held: dict, sweep: str, run_id: str, cfg) -> dict | None:
-    """The archived record of ``sweep/run_id`` if it ran the configuration ``cfg``, else None."""
+    """The archived record of ``sweep/run_id`` if it stands for the configuration ``cfg`` (:func:`record_stands`),
+    else None."""
     r = held.get(f"{sweep}/{run_id}")
-    return r if r is not None and r.get("config_sha256") == config_digest(cfg) else None
+    return r if r is not None and record_stands(r, cfg)[0] else None
 
 
 def point_configs(name: str) -> list:
@@ -223,23 +237,27 @@ def collect(runs: Path, archive: dict | None = None) -> dict:
                 pid = cplan.point_id(rid)
                 if pid not in points:
                     points[pid] = dict(members=[], planned=0, scale=cfg.hidem_scale, arm=cplan.arm_of(cfg),
-                                       params=p["params"], cfg=cfg, stale=0)
+                                       params=p["params"], cfg=cfg, stale=0, stale_revision=0)
                 points[pid]["planned"] += 1
                 key = f"{name}/{rid}"
                 d = runs / name / rid
                 got = describe(d) if (d / "manifest.json").is_file() else None
-                stale = False
+                why = ""
                 if got is not None:
                     from postprocess.runfolder import RunFolder
 
                     folder = RunFolder(d)
-                    got["record"] = to_record(got, folder.config, folder.manifest.get("git"))
-                    if got["record"]["config_sha256"] != config_digest(cfg):   # a run of another configuration
-                        got, stale = None, True
+                    got["record"] = to_record(got, folder.config, folder.manifest.get("git"),
+                                              model_revision=revision.of_manifest(folder.manifest))
+                    ok, why = record_stands(got["record"], cfg)   # another configuration, or an older model
+                    if not ok:
+                        got = None
                 if got is None:
                     rec = archived_record(archive, name, rid, cfg)
                     if rec is None:
-                        points[pid]["stale"] += stale or key in archive
+                        why = why or (record_stands(archive[key], cfg)[1] if key in archive else "")
+                        if why:
+                            points[pid]["stale_revision" if why == "revision" else "stale"] += 1
                         continue
                     got = from_record(rec)
                     got["record"] = rec
@@ -849,6 +867,8 @@ def provenance_lines(data: dict) -> list[str]:
     at, and archived runs left out because their point's configuration has changed since."""
     every = [m for pts in data.values() for p in pts.values() for m in p["members"]]
     stale = sum(p.get("stale", 0) for pts in data.values() for p in pts.values())
+    stale_rev = sum(p.get("stale_revision", 0) for pts in data.values() for p in pts.values())
+    carried = sum(m.get("record", {}).get("model_revision", 1) != revision.MODEL_REVISION for m in every)
     n_arch = sum(bool(m.get("archived")) for m in every)
     commits = sorted({short_commit(m["record"].get("git_commit", "unknown")) for m in every if "record" in m})
     out = [f"Members read from run folders on this machine: {len(every) - n_arch}; from the member archive "
@@ -857,6 +877,14 @@ def provenance_lines(data: dict) -> list[str]:
     if stale:
         out[0] += (f" {stale} archived or present runs were left out: their point's configuration has changed "
                    "since they ran (they run again).")
+    if stale_rev:
+        what = "; ".join(f"revision {r}: {w}" for r, (w, _, _) in revision.UNAFFECTED.items())
+        out[0] += (f" {stale_rev} archived or present runs were left out: an older model revision stepped them and "
+                   f"a later fix can have changed them ({what}; they run again).")
+    if carried:
+        leaves = "; ".join(f"revision {r} leaves {lv}" for r, (_, lv, _) in revision.UNAFFECTED.items())
+        out[0] += (f" {carried} members ran at an older model revision that the later fixes cannot have changed "
+                   f"({leaves}).")
     return out + [""]
 
 
