@@ -25,6 +25,11 @@ import os
 import sys
 from pathlib import Path
 
+# One BLAS thread unless the environment asks for more, set before numpy loads OpenBLAS: the LAPACK calls of
+# the post-processing are small batched ones (6 x 6 per particle), and with the cores busy stepping runs,
+# OpenBLAS's spinning threads made the seed study's report 20 x slower (13.6 min against 42 s).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 EXIT_INPUT = 2
 EXIT_INTERNAL = 1
 
