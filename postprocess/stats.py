@@ -137,6 +137,23 @@ def welch_interval(a, b, level: float = LEVEL) -> Interval:
     return _interval(d, math.sqrt(se2), dof, ea.n + eb.n, level)
 
 
+def ratio_interval(a, b, level: float = LEVEL) -> Interval:
+    """The ratio of the geometric means of two ensembles of positive values, gm(b) / gm(a), with its interval:
+    Welch's interval of mean(ln b) - mean(ln a) (:func:`welch_interval`), exponentiated.
+
+    For a share that cannot be negative and whose members spread over a factor (broken bonds: 0.42-2.46 % in
+    one ensemble) the log scale keeps the interval positive and weighs a large member as a factor, not as an
+    offset. ``value``, ``lo``, ``hi`` are ratios (1: no change); ``se`` and ``dof`` are those of the log
+    difference. Raises ValueError if a value is not positive (a ratio of a zero has no log scale).
+    """
+    va, vb = (np.asarray([float(x) for x in side], dtype=float) for side in (a, b))
+    if (va <= 0).any() or (vb <= 0).any() or not (np.isfinite(va).all() and np.isfinite(vb).all()):
+        raise ValueError("ratio_interval needs positive finite values on both sides")
+    d = welch_interval(np.log(va), np.log(vb), level)
+    ex = (lambda x: math.exp(x) if math.isfinite(x) else math.nan)
+    return Interval(ex(d.value), d.se, d.dof, d.t, ex(d.lo), ex(d.hi), level, d.n)
+
+
 def clopper_pearson(k: int, n: int, level: float = LEVEL) -> tuple[float, float]:
     """The exact (Clopper-Pearson) two-sided interval of a probability seen k times in n trials.
 
@@ -262,4 +279,4 @@ def relation(interval: Interval, reference: float) -> str:
 
 
 __all__ = ["LEVEL", "Interval", "Ensemble", "PowerLawFit", "t_quantile", "mean_interval", "welch_interval",
-           "satterthwaite_dof", "power_law_fit", "relation"]
+           "satterthwaite_dof", "power_law_fit", "relation", "ratio_interval"]

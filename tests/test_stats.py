@@ -138,3 +138,18 @@ def test_odds_ratio_interval_excludes_one_exactly_where_fishers_test_rejects():
     assert lo2 == pytest.approx(1 / hi, rel=1e-6) if hi != float("inf") else lo2 == 0.0
     with pytest.raises(ValueError, match="side b, got k = 5, n = 4"):
         stats.odds_ratio_interval(0, 4, 5, 4)
+
+
+def test_ratio_of_geometric_means_is_welch_on_the_logs():
+    """a = (1, 2, 4), b = (2, 4, 8): the logs differ by ln 2 with equal spreads s = ln 2, so the ratio is 2 with
+    interval exp(ln 2 +- t(4) sqrt(2 s^2 / 3)) (Welch's dof for equal variances and sizes: 2 (n - 1) = 4); a
+    share with a zero has no log scale and is refused."""
+    from scipy.stats import t
+
+    iv = stats.ratio_interval([1.0, 2.0, 4.0], [2.0, 4.0, 8.0])
+    half = t.ppf(0.975, 4) * math.sqrt(2 * math.log(2) ** 2 / 3)
+    assert iv.value == pytest.approx(2.0) and iv.dof == pytest.approx(4.0)
+    assert iv.lo == pytest.approx(2.0 * math.exp(-half)) and iv.hi == pytest.approx(2.0 * math.exp(half))
+    assert iv.lo > 0
+    with pytest.raises(ValueError, match="positive"):
+        stats.ratio_interval([0.0, 1.0], [1.0, 2.0])

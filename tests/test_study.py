@@ -283,3 +283,18 @@ def test_how_often_a_run_breaks_any_bond_is_read_from_the_odds_ratio_interval():
     assert ss.any_break_words([0.0] * 4, [0.0] * 4) is None and ss.any_break_words([1.0] * 3, [2.0] * 3) is None
     lines = ss.difference_lines(dict(members=[member(0.0)] * 4), dict(members=[member(0.5)] * 4))
     assert any("runs that broke any bond" in ln for ln in lines)
+
+
+def test_where_every_run_broke_bonds_the_share_is_compared_as_a_ratio():
+    """The 30 m notch's five members (0.42-2.46 % broken; sd of the logs 0.74) against the same ensemble scaled:
+    the ratio of the geometric means is the scale, with the interval scale x exp(+- t(8) 0.74 sqrt(2/5)) =
+    scale x [0.34, 2.9] (Welch on the logs, 8 dof). Four times over lies above 1: the change raises it; twice
+    over does not resolve (no difference at 95 %); a side with a zero (a run that broke nothing) or a single
+    member gets no ratio line."""
+    a = [0.467, 0.418, 0.466, 2.464, 0.493]
+    line = ss.ratio_words(a, [4 * x for x in a], "broken bonds (%)")
+    assert "raises it, 4 [1.3" in line and "8.0 dof" in line
+    assert "no difference at 95 %, 2 [0.667, 6]" in ss.ratio_words(a, [2 * x for x in a], "x")
+    assert ss.ratio_words([0.0] + a[1:], a, "x") is None and ss.ratio_words(a[:1], a, "x") is None
+    lines = ss.difference_lines(dict(members=[member(x) for x in a]), dict(members=[member(4 * x) for x in a]))
+    assert any("ratio of the geometric means" in ln and "raises it" in ln for ln in lines)

@@ -369,7 +369,27 @@ def difference_lines(base: dict, point: dict) -> list[str]:
                 line = any_break_words(a, b)
                 if line:
                     out.append(line)
+                line = ratio_words(a, b, words)
+                if line:
+                    out.append(line)
     return out
+
+
+def ratio_words(a: list, b: list, what: str) -> str | None:
+    """b against a as the ratio of their geometric means with its interval (postprocess.stats.ratio_interval),
+    read from the interval; None unless both sides have two or more members, all positive (every run broke
+    bonds: the counts then carry no verdict and the share's spread is a factor)."""
+    from postprocess.stats import ratio_interval, relation
+
+    if len(a) < 2 or len(b) < 2 or min(a) <= 0 or min(b) <= 0:
+        return None
+    iv = ratio_interval(a, b)
+    r = relation(iv, 1.0)
+    if r == "unknown":
+        return None
+    verdict = {"above": "raises it", "below": "lowers it", "contains": "no difference at 95 %"}[r]
+    return (f"{what}, ratio of the geometric means (every run of both sides broke bonds): {verdict}, "
+            f"{iv.value:.3g} [{iv.lo:.3g}, {iv.hi:.3g}] x (Welch on the logs, {iv.dof:.1f} dof)")
 
 
 def any_break_words(a: list, b: list) -> str | None:
@@ -725,7 +745,9 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
          "that is not pre-broken (`configs/study/baseline.toml`). Every table gives each point's members, mean "
          "and 95 % interval (Student); fits of broken % ~ Scale^b run through the ensemble means weighted by "
          "their standard errors (the interval is the wider of the ensembles' own, Satterthwaite degrees of "
-         "freedom, and the residual one, k - 2 degrees of freedom); differences are Welch intervals; every "
+         "freedom, and the residual one, k - 2 degrees of freedom); differences are Welch intervals; how often a "
+         "run breaks any bond is compared by Fisher's exact odds-ratio interval and, where every run of both "
+         "sides broke bonds, the broken share also as the ratio of the geometric means (Welch on the logs); every "
          "verdict below is read from an interval. The previous block, one run per point on a 30 m strip with "
          "the notch, is in git history (commit 0cc67fa).", ""]
     # ------------------------------------------------------------ compute plan
