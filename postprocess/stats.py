@@ -149,9 +149,8 @@ def ratio_interval(a, b, level: float = LEVEL) -> Interval:
     va, vb = (np.asarray([float(x) for x in side], dtype=float) for side in (a, b))
     if (va <= 0).any() or (vb <= 0).any() or not (np.isfinite(va).all() and np.isfinite(vb).all()):
         raise ValueError("ratio_interval needs positive finite values on both sides")
-    d = welch_interval(np.log(va), np.log(vb), level)
-    ex = (lambda x: math.exp(x) if math.isfinite(x) else math.nan)
-    return Interval(ex(d.value), d.se, d.dof, d.t, ex(d.lo), ex(d.hi), level, d.n)
+    d = welch_interval(np.log(va), np.log(vb), level)   # exp keeps a NaN end (too few members) NaN
+    return Interval(math.exp(d.value), d.se, d.dof, d.t, math.exp(d.lo), math.exp(d.hi), level, d.n)
 
 
 def clopper_pearson(k: int, n: int, level: float = LEVEL) -> tuple[float, float]:

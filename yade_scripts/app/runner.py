@@ -57,7 +57,6 @@ from postprocess.runfolder import (RUN_FOLDER_ENTRIES, RunFolder, RunWriter, ato
                                    write_manifest, write_pid)
 
 from ..model import revision
-from ..model.revision import MODEL_REVISION
 
 EXIT_OK, EXIT_INPUT, EXIT_UNSTABLE = 0, 2, 3
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
@@ -655,7 +654,7 @@ def _set_up(run: "Run", cfg: Config, out: Path, packing: Packing, info: dict, pa
                         command=" ".join(sys.argv), packing_time_s=packing.timings["total"],
                         warnings=list(info["warnings"]), weak_bonds=int(packing.weak.sum()),
                         particle_size=packing.size, hidem_scale=cfg.hidem_scale,
-                        size_convention=cfg.particles.size_convention, model_revision=MODEL_REVISION)
+                        size_convention=cfg.particles.size_convention, model_revision=revision.MODEL_REVISION)
     write_manifest(out, run.manifest)
     log.info(f"packing: {packing.n_particles} particles, {packing.n_bonds} bonds "
              f"({packing.timings['total']:.2f} s), lattice {packing.lattice}, d = {packing.diameter:.6g} m "
@@ -672,7 +671,7 @@ def _set_up(run: "Run", cfg: Config, out: Path, packing: Packing, info: dict, pa
     if parent is not None:
         sim, _, used = load_checkpoint(cfg, packing, parent, log, reconfigure=True)
         # a branch continues its parent's trajectory: it is as old as the older of the two revisions
-        run.manifest["model_revision"] = min(MODEL_REVISION, revision.of_manifest(parent.manifest))
+        run.manifest["model_revision"] = min(revision.MODEL_REVISION, revision.of_manifest(parent.manifest))
         run.manifest["parent"] = dict(folder=str(parent.path.resolve()), checkpoint=used, iter=sim.iter,
                                       time=sim.time, changed=config_differences(parent.config, cfg))
         log.info(f"branched from {parent.path} at t = {sim.time:.4g} s (step {sim.iter}); changed: "
@@ -832,7 +831,7 @@ def run_resume(run_dir: Path, progress: bool = True, quiet: bool = False, overri
         log.info(f"extending to run.duration = {cfg.run.duration:g} s ({', '.join(overrides)})")
     run.manifest.setdefault("resumed", []).append(entry)
     # the steps before the checkpoint were made by the code that wrote it: keep the oldest revision
-    run.manifest["model_revision"] = min(MODEL_REVISION, revision.of_manifest(run.manifest))
+    run.manifest["model_revision"] = min(revision.MODEL_REVISION, revision.of_manifest(run.manifest))
     run.update_manifest(status="running", completed=False)
     log.info(f"resumed from {used} at t = {sim.time:.4g} s (step {sim.iter})")
     return run.loop()

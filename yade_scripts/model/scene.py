@@ -452,13 +452,11 @@ class Simulation(ModelPlan):
         self.failure = None
         O = self.O
         target = O.iter + int(n)
-        stopped = False
         try:
             if n <= RUN_THRESHOLD:
                 for _ in range(n):
                     O.step()
                     if self.pause_requested or (stop is not None and stop()):
-                        stopped = not self.pause_requested
                         break
             else:
                 self._looping = True
@@ -476,7 +474,7 @@ class Simulation(ModelPlan):
         exc, self.failure = self.failure, None
         if exc is not None:
             raise exc
-        if O.iter < target and not (stopped or self.pause_requested or (stop is not None and stop())):
+        if O.iter < target and not (self.pause_requested or (stop is not None and stop())):
             raise RuntimeError(f"YADE's loop stopped at step {O.iter}, {target - O.iter} steps before the end of "
                                "this advance: an engine failed (see YADE's messages above)")
 

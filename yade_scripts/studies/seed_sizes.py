@@ -253,9 +253,10 @@ def collect(runs: Path, archive: dict | None = None) -> dict:
                     if not ok:
                         got = None
                 if got is None:
-                    rec = archived_record(archive, name, rid, cfg)
-                    if rec is None:
-                        why = why or (record_stands(archive[key], cfg)[1] if key in archive else "")
+                    rec = archive.get(key)
+                    ok, why_archived = record_stands(rec, cfg) if rec is not None else (False, "")
+                    if not ok:
+                        why = why or why_archived
                         if why:
                             points[pid]["stale_revision" if why == "revision" else "stale"] += 1
                         continue
@@ -329,6 +330,10 @@ def seed_words(interval, seed: float = SEED_EXPONENT) -> str:
     return f"the seed's {seed:.2f} lies outside it (the exponent is {'steeper' if r == 'below' else 'shallower'})"
 
 
+#: an interval against its reference (postprocess.stats.relation) in the verdict's words
+INTERVAL_VERDICT = {"above": "raises it", "below": "lowers it", "contains": "no difference at 95 %"}
+
+
 def difference_words(iv, what: str, unit: str = "", members: tuple | None = None) -> str:
     """A Welch difference (b - a) read from its interval.
 
@@ -351,7 +356,7 @@ def difference_words(iv, what: str, unit: str = "", members: tuple | None = None
                     f"is rarer than {100 * clopper_pearson(0, nb)[1]:.0f} % with the change and "
                     f"{100 * clopper_pearson(0, na)[1]:.0f} % without it (95 %, Clopper-Pearson)")
         return out
-    verdict = {"above": "raises it", "below": "lowers it", "contains": "no difference at 95 %"}[r]
+    verdict = INTERVAL_VERDICT[r]
     return f"{what}: {verdict}, difference {iv.text(2)}{unit} (Welch, {iv.dof:.1f} dof)"
 
 
@@ -378,16 +383,16 @@ def difference_lines(base: dict, point: dict) -> list[str]:
 def ratio_words(a: list, b: list, what: str) -> str | None:
     """b against a as the ratio of their geometric means with its interval (postprocess.stats.ratio_interval),
     read from the interval; None unless both sides have two or more members, all positive (every run broke
-    bonds: the counts then carry no verdict and the share's spread is a factor)."""
+    bonds: the counts then carry no verdict and the share's spread is a factor). One member gives no interval."""
     from postprocess.stats import ratio_interval, relation
 
-    if len(a) < 2 or len(b) < 2 or min(a) <= 0 or min(b) <= 0:
+    if min(a) <= 0 or min(b) <= 0:
         return None
     iv = ratio_interval(a, b)
     r = relation(iv, 1.0)
     if r == "unknown":
         return None
-    verdict = {"above": "raises it", "below": "lowers it", "contains": "no difference at 95 %"}[r]
+    verdict = INTERVAL_VERDICT[r]
     return (f"{what}, ratio of the geometric means (every run of both sides broke bonds): {verdict}, "
             f"{iv.value:.3g} [{iv.lo:.3g}, {iv.hi:.3g}] x (Welch on the logs, {iv.dof:.1f} dof)")
 
