@@ -22,7 +22,9 @@ def member(broken, far=0.0, wall=0.0, seed=0, pre=None):
                 bands={b: far for b in ss.BANDS}, furthest_broken=40.0 + seed, n_particles=20_000, n_steps=9000,
                 wall_time_s=600.0, us_per_particle_step=3.3, seed=seed, prefracture_peak=pre,
                 prefracture_peak_at=None if pre is None else 150.0, prefracture_over=None if pre is None else 0,
-                profile=(c, np.exp(-c / 30.0)))
+                prefracture_half_m=None if pre is None else 20.0, prefracture_full_m=None if pre is None else 0.0,
+                prefracture_profile=None if pre is None else (c, np.where(c < 300.0, pre * np.exp(-c / 100.0), np.nan)),
+                early_share=None if broken == 0 else 100.0, profile=(c, np.exp(-c / 30.0)))
 
 
 def point(scale, means, arm="seed's words", planned=5, params=None, far=0.0):
@@ -50,6 +52,8 @@ def data_for_report():
                                          far=f)
              for d, b, f in ((0.0, 0.1, 1.0), (10.0, 0.1, 1.0), (30.0, 2.0, 40.0))}
     notch["front_depth=0"]["members"][0]["prefracture_peak"] = 0.2
+    c = np.arange(5.0, 400.0, 10.0)
+    notch["front_depth=0"]["members"][0]["prefracture_profile"] = (c, 0.2 * np.exp(-c / 100.0))
     under = {"front_depth=40": dict(point(5.0, [0.1, 0.12]), planned=5)}           # incomplete: 2 of 5
     return dict(ens_sizes_seed=seed, ens_sizes_hidem=flat, ens_sizes_hidem_weight4=weight, ens_baseline_notch=notch,
                 ens_baseline_undercuts=under, ens_sizes_fine={"diameter=3": point(3.0, [])}, ens_smoothed={}), law
@@ -93,7 +97,7 @@ def test_report_numbers_follow_the_ensembles(tmp_path):
     w = stats.welch_interval(a, b)
     assert f"* notch 30 m against none, broken bonds (%): raises it, difference {w.text(2)} (Welch, {w.dof:.1f} dof)" in text
     assert "* notch 10 m against none, broken bonds (%): no difference at 95 %, difference 0.00 [" in text
-    assert "| 0 | 5 | 5 of 5 | 0.20 (1 member) |" in text            # the pre-fracture peak of the one checked member
+    assert "| notch 0 m | 5 | 5 of 5 | 0.20 (1 member) |" in text     # the pre-fracture peak of the one checked member
     # missing and incomplete parts, with their costs from the plan
     assert "**Part 3 (the finer sizes, HiDEM Scale 3 and 2.5 m, both arms) is missing**: it waits for" in text
     assert "**Part 2b (the submarine undercuts on the baseline at Scale 5 m) is incomplete (2 of 5 runs)**" in text
@@ -111,7 +115,7 @@ def test_report_numbers_follow_the_ensembles(tmp_path):
     assert ss.measured_cost_words(data) == f"3.30 us per particle-step over {n_runs} runs, 0.33 x the estimate (median)"
     n = sum(len(p["members"]) for pts in data.values() for p in pts.values())
     assert f"All {n} runs: {n * 600 / 3600:.1f} core-hours of time stepping." in text
-    for fig in ("seed_size_trend.png", "seed_notch_profile.png"):
+    for fig in ("seed_size_trend.png", "seed_notch_profile.png", "seed_notch_prefracture.png"):
         assert (tmp_path / "study" / fig).stat().st_size > 10_000
 
 
@@ -224,6 +228,10 @@ def test_member_archive_round_trip_and_configuration_guard(tmp_path):
     back = ss.from_record(held["ens_baseline_notch/front_depth=30_r0"])
     assert back["archived"] and back["broken_percent"] == 0.45 and back["prefracture_peak"] == 1.6
     assert back["bands"] == m["bands"] and np.allclose(back["profile"][1], m["profile"][1], rtol=1e-6)
+    # the settled state's stress profile keeps its empty bins (NaN in, null in JSON, NaN back)
+    assert np.array_equal(np.isnan(back["prefracture_profile"][1]), np.isnan(m["prefracture_profile"][1]))
+    assert np.allclose(back["prefracture_profile"][1], m["prefracture_profile"][1], rtol=1e-6, equal_nan=True)
+    assert "NaN" not in path.read_text()
     running = tmp_path / "runs" / "ens_baseline_notch" / "front_depth=10_r0"   # a run in progress: not stale
     running.mkdir(parents=True)
     (running / "manifest.json").write_text('{"status": "running", "completed": false}')
@@ -298,3 +306,37 @@ def test_where_every_run_broke_bonds_the_share_is_compared_as_a_ratio():
     assert ss.ratio_words([0.0] + a[1:], a, "x") is None and ss.ratio_words(a[:1], a, "x") is None
     lines = ss.difference_lines(dict(members=[member(x) for x in a]), dict(members=[member(4 * x) for x in a]))
     assert any("ratio of the geometric means" in ln and "raises it" in ln for ln in lines)
+
+
+def test_early_share_counts_breaks_within_the_first_tenth_of_a_second():
+    """% of the broken bonds that broke within EARLY = 0.1 s of the switch (the time the lattice's P wave,
+    sqrt(1 GPa / 930 kg m^-3) = 1.04 km/s, needs to cross ~100 m); intact bonds (NaN) are not counted."""
+    assert ss.EARLY == 0.1 and math.sqrt(1e9 / 930.0) * ss.EARLY == pytest.approx(103.7, abs=0.1)
+    t = np.array([10.002, 10.05, 10.1, 10.4, 12.0, np.nan, np.nan])
+    assert ss.early_share(t, 10.0) == pytest.approx(60.0)
+    assert ss.early_share(np.array([np.nan]), 10.0) is None
+
+
+def test_before_fracture_section_compares_each_scenario_with_the_baseline(tmp_path):
+    """The undercut table before fracture: each point's settled peak (mean and Student interval), the runs that
+    broke any bond, the share broken early; the peak's Welch difference against the baseline; the map."""
+    base = dict(members=[member(0.0, seed=k, pre=0.21 + d) for k, d in enumerate(SPREAD * 0.1)], planned=5,
+                scale=5.0, arm="seed's words", params={})
+    strong = dict(members=[member(0.01, seed=k, pre=1.2 + d) for k, d in enumerate(THREE)], planned=5, scale=5.0,
+                  arm="seed's words", params={})
+    text = "\n".join(ss.prefracture_section([("baseline", base), ("`strong`", strong)], tmp_path, "pre", "t"))
+    e = stats.mean_interval([1.2 + d for d in THREE])
+    assert (f"| `strong` | 5 | 3 of 5 | {e.mean:.2f} [{e.interval.lo:.2f}, {e.interval.hi:.2f}] | 150 [150, 150] | "
+            "20 [20, 20] | 0 [0, 0] | 0 | 3 of 3 | 100 [100, 100] |") in text
+    assert "| baseline | 5 | 5 of 5 |" in text and "| 0 of 5 | - |" in text
+    w = stats.welch_interval([0.21 + d for d in SPREAD * 0.1], [1.2 + d for d in THREE])
+    assert (f"* `strong` against baseline, largest surface stress before fracture / strength: raises it, "
+            f"difference {w.text(2)} (Welch, {w.dof:.1f} dof).") in text
+    assert (tmp_path / "pre.png").stat().st_size > 10_000
+
+
+def test_undercut_labels_name_the_scenario():
+    assert ss.undercut_label({"undercut.front_depth": 80.0, "undercut.front_height": 120.0,
+                              "undercut.plume_y": []}) == "undercut 80 x 120 m"
+    assert ss.undercut_label({"undercut.front_depth": 0.0, "undercut.plume_y": [0.0]}) == "plume at y = 0 m"
+    assert ss.undercut_label({}) == "no undercut"

@@ -12,7 +12,9 @@ decide (the compute plan and its parts: :mod:`.plan`):
 * the strip does not change with size (configs/study/fixed_strip.toml: 8 lattice rows symmetric to both
   slip sides, 400 m long), and HiDEM's model is one key (model.preset = "hidem_v2");
 * the baseline of the undercut experiments (configs/study/baseline.toml) is not pre-broken, checked before
-  fracture with the surface-stress map (postprocess.prefracture);
+  fracture with the surface-stress map (postprocess.prefracture); every notch depth and undercut gets the
+  same map per member (the ensemble's mean and range) and the share of its breaks in the first 0.1 s of
+  the fracture phase (a burst of bonds overloaded when the scene settled, or fracture that spreads);
 * every point reports its member count, mean and 95 % interval (Student); fits of broken % ~ Scale^b go
   through the ensemble means weighted by their standard errors (postprocess.stats.power_law_fit, with
   the right degrees of freedom); differences between points are Welch intervals; every verdict sentence
@@ -28,6 +30,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -43,6 +46,12 @@ FRONT = 100.0                         # m, the front zone: bonds within this dis
 FAR = 100.0                           # m, the seed's "more than 100 m upstream"
 WALL = 50.0                           # m, the wall zone: the held upstream band and this much ice downstream of it
 BANDS = ((0.0, 50.0), (50.0, 100.0), (100.0, 200.0), (200.0, 320.0))   # m from the front: where fractures sit
+#: s, the first moments of the fracture phase. The lattice's P wave, c = sqrt(E / rho) = sqrt(1 GPa / 930 kg
+#: m^-3) = 1.04 km/s, crosses about 100 m in that time: a bond broken within EARLY of the switch broke under
+#: the load the settled state put on it (or that of a break at most ~100 m away), not under load that
+#: fracture redistributed over the scene. A scene whose breaks all fall within EARLY was over its strength
+#: when it settled (a burst); progressive fracture breaks bonds later.
+EARLY = 0.1
 MARK_BEGIN, MARK_END = "<!-- BEGIN seed-sizes (generated) -->", "<!-- END seed-sizes -->"
 #: the measures of broken bonds every table and fit reports: key -> words
 MEASURES = {"broken_percent": "broken bonds, all bonds (%) (the seed's measure)",
@@ -91,12 +100,13 @@ def to_record(s: dict, cfg, git: dict | None = None, *, model_revision: int) -> 
     """A describe() result as JSON: the numbers only (no folder path), bands as [lo, hi, value] rows, the
     profile as two lists, with the configuration's digest, the commit it ran at and the model revision that
     stepped it (:mod:`yade_scripts.model.revision`; a run folder's manifest says which)."""
-    out = {k: v for k, v in s.items() if k not in ("dir", "bands", "profile")
+    out = {k: v for k, v in s.items() if k not in ("dir", "bands", "profile", "prefracture_profile")
            and (v is None or isinstance(v, (bool, int, float, str)))}
     out["bands"] = [[lo, hi, float(v)] for (lo, hi), v in s.get("bands", {}).items()]
-    if "profile" in s:
-        out["profile"] = [np.asarray(s["profile"][0], float).round(6).tolist(),
-                          np.asarray(s["profile"][1], float).round(9).tolist()]
+    for key in ("profile", "prefracture_profile"):
+        if s.get(key) is not None:   # JSON has no NaN: an empty bin is null
+            out[key] = [np.asarray(s[key][0], float).round(6).tolist(),
+                        [None if not math.isfinite(v) else round(float(v), 9) for v in np.asarray(s[key][1], float)]]
     out["config_sha256"] = config_digest(cfg)
     git = git or {}
     out["git_commit"] = str(git.get("commit", "unknown")) + (" (local changes)" if git.get("dirty") else "")
@@ -116,10 +126,11 @@ def record_stands(rec: dict, cfg) -> tuple[bool, str]:
 
 def from_record(r: dict) -> dict:
     """The describe()-shaped member of an archived record (flagged ``archived``)."""
-    m = {k: v for k, v in r.items() if k not in ("bands", "profile")}
+    m = {k: v for k, v in r.items() if k not in ("bands", "profile", "prefracture_profile")}
     m["bands"] = {(lo, hi): v for lo, hi, v in r.get("bands", [])}
-    if "profile" in r:
-        m["profile"] = (np.asarray(r["profile"][0], float), np.asarray(r["profile"][1], float))
+    for key in ("profile", "prefracture_profile"):
+        if r.get(key) is not None:
+            m[key] = (np.asarray(r[key][0], float), np.array([np.nan if v is None else v for v in r[key][1]], float))
     m["archived"] = True
     return m
 
@@ -193,6 +204,8 @@ def describe(run_dir: Path) -> dict | None:
         pairs, x0 = rd.pairs, rd.position0
         broken = np.asarray(rd.frame(-1)["bond_broken"], bool)
         front = float(rd.attrs.get("front_x", np.nan))
+        broken_time = np.asarray(rd.broken_time, float)
+        switch = float(rd.attrs.get("fracture_after_time", cfg.fracture.after_time))
     try:
         pre = prefracture.check(folder.path)
     except ValueError:
@@ -213,10 +226,24 @@ def describe(run_dir: Path) -> dict | None:
         prefracture_peak=None if pre is None else pre["peak_ratio"],
         prefracture_peak_at=None if pre is None else pre["peak_distance"],
         prefracture_over=None if pre is None else pre["bonds_at_or_above_eps_c"],
+        prefracture_half_m=None if pre is None else pre["zones"]["0.5"]["extent_m"],
+        prefracture_full_m=None if pre is None else pre["zones"]["1"]["extent_m"],
+        prefracture_profile=None if pre is None else (
+            np.asarray(pre["distance"], float),
+            np.array([np.nan if v is None else v for v in pre["surface_sxx_max"]], float) / pre["strength"]),
+        early_share=early_share(broken_time[free], switch),
         us_per_particle_step=cost_per_particle_step(s),
         profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 400.0)),
     )
     return s
+
+
+def early_share(broken_time: np.ndarray, switch: float, early: float = EARLY) -> float | None:
+    """% of the broken bonds whose break time (s) lies within ``early`` s of the switch to fracture (s); None
+    when none broke (see :data:`EARLY`)."""
+    t = np.asarray(broken_time, float)
+    t = t[np.isfinite(t)]
+    return None if not len(t) else 100.0 * float(np.mean(t - switch <= early))
 
 
 def collect(runs: Path, archive: dict | None = None) -> dict:
@@ -570,9 +597,15 @@ def plot_profiles(rows: list[tuple[str, dict]], path: Path, title: str) -> None:
         dens = np.mean([m["profile"][1] for m in p["members"] if len(m["profile"][1]) == len(c)], axis=0)
         ax.step(c, dens, where="mid", color=f"C{k}", label=f"{lab} ({len(p['members'])} members)")
         xmax = max(xmax, float(c[-1]) + 5.0)
+    _finish_distance_plot(plt, fig, ax, path, xmax, "initial bond midpoint",
+                          "broken bonds per m of front\n(10 m bins, ensemble mean)", title)
+
+
+def _finish_distance_plot(plt, fig, ax, path: Path, xmax: float, what: str, ylabel: str, title: str) -> None:
+    """Axes, the seed's 100 m mark and the legend above of a plot against distance from the front; saved, closed."""
     ax.axvline(FAR, color="0.5", ls=":", lw=1)
-    ax.set_xlabel("distance from the front (m), initial bond midpoint")
-    ax.set_ylabel("broken bonds per m of front\n(10 m bins, ensemble mean)")
+    ax.set_xlabel(f"distance from the front (m), {what}")
+    ax.set_ylabel(ylabel)
     ax.set_xlim(0, xmax or 400.0)
     ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False, title=title,
               title_fontsize=9)
@@ -620,17 +653,14 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
     """The notch-depth series: per depth the ensembles, where the fractures sit, the pre-fracture peak, and
     Welch differences against depth 0."""
     order = sorted(points.items(), key=lambda kv: kv[1]["params"].get("undercut.front_depth", 0.0))
-    L = ["| notch depth (m) | Scale (m) | members (done of planned) | before fracture: largest surface stress / "
-         "strength, mean [95 %] | at (m from the front), mean | bonds at eps_c before fracture, largest member "
-         "| broken (%) mean [95 %] | " + " | ".join(f"{a:.0f}-{b:.0f} m: broken per 100 m of front mean [95 %]"
-                                                    for a, b in BANDS) + " |",
-         "|---|---|---|---|---|---|---|" + "---|" * len(BANDS)]
+    L = prefracture_section([(f"notch {p['params'].get('undercut.front_depth', 0.0):g} m", p) for _, p in order],
+                            doc_dir, "seed_notch_prefracture", "waterline notch: the settled state")
+    L += ["| notch depth (m) | Scale (m) | members (done of planned) | broken (%) mean [95 %] | "
+          + " | ".join(f"{a:.0f}-{b:.0f} m: broken per 100 m of front mean [95 %]" for a, b in BANDS) + " |",
+          "|---|---|---|---|" + "---|" * len(BANDS)]
     for pid, p in order:
-        over = [m["prefracture_over"] for m in p["members"] if m.get("prefracture_over") is not None]
-        at = [m["prefracture_peak_at"] for m in p["members"] if m.get("prefracture_peak_at") is not None]
         L.append(f"| {p['params'].get('undercut.front_depth', 0.0):g} | {p['scale']:g} | {members_text(p)} | "
-                 f"{fmt_e(ensemble(p, 'prefracture_peak'), 2)} | {fmt(float(np.mean(at)) if at else None, 0)} | "
-                 f"{max(over) if over else '-'} | {fmt_e(ensemble(p, 'broken_percent'))} | "
+                 f"{fmt_e(ensemble(p, 'broken_percent'))} | "
                  + " | ".join(fmt_e(band_ensemble(p, b), 1) for b in BANDS) + " |")
     L.append("")
     base = order[0][1] if order else None
@@ -644,6 +674,79 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
                       doc_dir / "seed_notch_profile.png", "baseline: where the bonds break")
         L += [f"![notch profiles]({doc_dir.name}/seed_notch_profile.png)", ""]
     return L
+
+
+PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface stress / strength, mean [95 %] | "
+            "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
+            "surface at >= 1 x strength (m), mean [95 %] | bonds at eps_c before fracture, largest member | runs "
+            f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
+            "mean [95 %] |", "|---|---|---|---|---|---|---|---|---|---|"]
+
+
+def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, title: str) -> list[str]:
+    """Before fracture, per point (``rows``: [(label, point)], the reference first): the settled state's
+    surface stress against the lattice's strength (postprocess.prefracture: the largest along-flow stress at
+    the surface above sea level, the extent of the surface at 0.5 and 1 x the strength, the bonds at eps_c),
+    how many runs broke any bond, and the share of their breaks within :data:`EARLY` of the switch; Welch
+    differences of the peak against the reference; the map ``doc_dir/<stem>.png``."""
+    from postprocess import stats
+
+    L = [*PRE_HEAD]
+    for lab, p in rows:
+        over = [m["prefracture_over"] for m in p["members"] if m.get("prefracture_over") is not None]
+        broke = member_values(p, "broken_percent")
+        L.append(f"| {lab} | {p['scale']:g} | {members_text(p)} | {fmt_e(ensemble(p, 'prefracture_peak'), 2)} | "
+                 f"{fmt_e(ensemble(p, 'prefracture_peak_at'), 0)} | {fmt_e(ensemble(p, 'prefracture_half_m'), 0)} | "
+                 f"{fmt_e(ensemble(p, 'prefracture_full_m'), 0)} | {max(over) if over else '-'} | "
+                 f"{sum(v > 0 for v in broke)} of {len(broke)} | {fmt_e(ensemble(p, 'early_share'), 0)} |")
+    L.append("")
+    if rows and rows[0][1]["members"]:
+        ref_lab, ref = rows[0]
+        for lab, p in rows[1:]:
+            a, b = member_values(ref, "prefracture_peak"), member_values(p, "prefracture_peak")
+            if a and b:
+                L.append("* " + difference_words(stats.welch_interval(a, b), f"{lab} against {ref_lab}, largest "
+                                                 "surface stress before fracture / strength") + ".")
+        L.append("")
+    if any(m.get("prefracture_profile") is not None for _, p in rows for m in p["members"]):
+        plot_prefracture(rows, doc_dir / f"{stem}.png", title)
+        L += [f"![{title}]({doc_dir.name}/{stem}.png)", ""]
+    return L
+
+
+def undercut_label(params: dict) -> str:
+    """A submarine undercut point in words: "plume at y = 0 m" or "undercut 40 x 60 m" (front-wide: depth into
+    the ice x height above the bed); "no undercut" without either."""
+    if params.get("undercut.plume_y"):
+        return f"plume at y = {', '.join(f'{y:g}' for y in params['undercut.plume_y'])} m"
+    d, h = params.get("undercut.front_depth", 0.0), params.get("undercut.front_height", 0.0)
+    return f"undercut {d:g} x {h:g} m" if d > 0 else "no undercut"
+
+
+def plot_prefracture(rows: list[tuple[str, dict]], path: Path, title: str) -> None:
+    """The settled state's largest along-flow surface stress over the strength per 10 m of distance from the
+    front: the ensemble mean per point, its members' range shaded, the strength at 1."""
+    from postprocess.post import _plt
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 3.8), constrained_layout=True)
+    xmax = 0.0
+    for k, (lab, p) in enumerate(rows):
+        prof = [m["prefracture_profile"] for m in p["members"] if m.get("prefracture_profile") is not None]
+        if not prof:
+            continue
+        c = prof[0][0]
+        ys = np.array([y for x, y in prof if len(x) == len(c)])
+        with warnings.catch_warnings():   # a bin empty in every member (no surface there) stays empty
+            warnings.simplefilter("ignore", RuntimeWarning)
+            mean, lo, hi = np.nanmean(ys, axis=0), np.nanmin(ys, axis=0), np.nanmax(ys, axis=0)
+        ax.fill_between(c, lo, hi, step="mid", color=f"C{k}", alpha=0.2, lw=0)
+        ax.step(c, mean, where="mid", color=f"C{k}", label=f"{lab} ({len(ys)} members)")
+        xmax = max(xmax, float(c[-1]) + 5.0)
+    ax.axhline(1.0, color="C3", lw=1.2, ls="--", label="lattice strength along the flow")
+    ax.axhline(0.5, color="C3", lw=0.8, ls=":")
+    _finish_distance_plot(plt, fig, ax, path, xmax, "initial position",
+                          "largest surface sigma_xx / strength\n(10 m bins; members' range shaded)", title)
 
 
 def scenario_section(points: dict, base: dict | None, label) -> list[str]:
@@ -827,6 +930,15 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     if miss:
         L += [miss, ""]
     base0 = next((p for p in notch.values() if p["params"].get("undercut.front_depth", 0.0) == 0.0), None)
+    under = data.get("ens_baseline_undercuts", {})
+    L += ["*Before fracture and at the switch*: each member's settled state, as in part 2, against the baseline, "
+          f"and the share of its breaks within {EARLY:g} s of the switch to fracture (the lattice's P wave, "
+          "sqrt(E / rho) = 1.04 km/s, crosses ~100 m in that time: a share near 100 % is a burst of bonds the "
+          "settled state had already overloaded, not fracture that spreads as the load redistributes).", ""]
+    L += prefracture_section(([("baseline", base0)] if base0 is not None else [])
+                             + [(undercut_label(p["params"]), p) for p in under.values()],
+                             doc_dir, "seed_undercut_prefracture", "submarine undercuts: the settled state")
+    L += ["*After fracture*:", ""]
     L += scenario_section(data.get("ens_baseline_undercuts", {}), base0,
                           lambda pid, p: f"undercut `{pid}` against the baseline")
     # ------------------------------------------------------------ part 3
