@@ -940,7 +940,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
                              doc_dir, "seed_undercut_prefracture", "submarine undercuts: the settled state")
     L += ["*After fracture*:", ""]
     L += scenario_section(data.get("ens_baseline_undercuts", {}), base0,
-                          lambda pid, p: f"undercut `{pid}` against the baseline")
+                          lambda pid, p: f"{undercut_label(p['params'])} against the baseline")
     # ------------------------------------------------------------ part 3
     L += ["### Part 3: the finer sizes", "",
           "HiDEM Scale 3 and 2.5 m on the fixed strip, both arms; their points join part 1's table and fits above "
