@@ -327,7 +327,8 @@ def test_before_fracture_section_compares_each_scenario_with_the_baseline(tmp_pa
     text = "\n".join(ss.prefracture_section([("baseline", base), ("`strong`", strong)], tmp_path, "pre", "t"))
     e = stats.mean_interval([1.2 + d for d in THREE])
     assert (f"| `strong` | 5 | 3 of 5 | {e.mean:.2f} [{e.interval.lo:.2f}, {e.interval.hi:.2f}] | 150 [150, 150] | "
-            "20 [20, 20] | 0 [0, 0] | 0 | 3 of 3 | 100 [100, 100] |") in text
+            "20 [20, 20] | 0 [0, 0] | 0 | 3 of 3 | 100 (100-100) |") in text
+    assert ss.fmt_range([97.1, 100.0, 100.0]) == "99 (97-100)" and ss.fmt_range([80.0]) == "80 (1 member)"
     assert "| baseline | 5 | 5 of 5 |" in text and "| 0 of 5 | - |" in text
     w = stats.welch_interval([0.21 + d for d in SPREAD * 0.1], [1.2 + d for d in THREE])
     assert (f"* `strong` against baseline, largest surface stress before fracture / strength: raises it, "

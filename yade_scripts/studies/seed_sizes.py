@@ -477,6 +477,17 @@ def fmt_e(e, nd=3) -> str:
     return f"{e.mean:.{nd}f} [{e.interval.lo:.{nd}f}, {e.interval.hi:.{nd}f}]"
 
 
+def fmt_range(values: list, nd=0) -> str:
+    """Members' mean and range, "mean (lo-hi)" ("mean (1 member)", "-" without values): for a share bounded by
+    0 and 100 %, whose Student interval would run past its bounds."""
+    if not values:
+        return "-"
+    m = float(np.mean(values))
+    if len(values) == 1:
+        return f"{m:.{nd}f} (1 member)"
+    return f"{m:.{nd}f} ({min(values):.{nd}f}-{max(values):.{nd}f})"
+
+
 def cost_per_particle_step(s: dict) -> float:
     """Microseconds per particle-step of a run summary (stepping wall time / (steps x particles))."""
     return 1e6 * s["wall_time_s"] / max(s["n_steps"] * s["n_particles"], 1)
@@ -680,7 +691,7 @@ PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface s
             "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
             "surface at >= 1 x strength (m), mean [95 %] | bonds at eps_c before fracture, largest member | runs "
             f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
-            "mean [95 %] |", "|---|---|---|---|---|---|---|---|---|---|"]
+            "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|"]
 
 
 def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, title: str) -> list[str]:
@@ -698,7 +709,7 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
         L.append(f"| {lab} | {p['scale']:g} | {members_text(p)} | {fmt_e(ensemble(p, 'prefracture_peak'), 2)} | "
                  f"{fmt_e(ensemble(p, 'prefracture_peak_at'), 0)} | {fmt_e(ensemble(p, 'prefracture_half_m'), 0)} | "
                  f"{fmt_e(ensemble(p, 'prefracture_full_m'), 0)} | {max(over) if over else '-'} | "
-                 f"{sum(v > 0 for v in broke)} of {len(broke)} | {fmt_e(ensemble(p, 'early_share'), 0)} |")
+                 f"{sum(v > 0 for v in broke)} of {len(broke)} | {fmt_range(member_values(p, 'early_share'), 0)} |")
     L.append("")
     if rows and rows[0][1]["members"]:
         ref_lab, ref = rows[0]
