@@ -945,7 +945,11 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += ["*Before fracture and at the switch*: each member's settled state, as in part 2, against the baseline, "
           f"and the share of its breaks within {EARLY:g} s of the switch to fracture (the lattice's P wave, "
           "sqrt(E / rho) = 1.04 km/s, crosses ~100 m in that time: a share near 100 % is a burst of bonds the "
-          "settled state had already overloaded, not fracture that spreads as the load redistributes).", ""]
+          "settled state had already overloaded, not fracture that spreads as the load redistributes). The bed "
+          "holds no along-flow force at rest (its drag is viscous, the contacts frictionless), so the held "
+          "upstream band takes the front's push; a single exploratory settling pair of the strong undercut at "
+          "Scale 6 m (2 rows, `contact.friction_angle` 0 and 30 degrees) gave a peak of 1.05 and 0.98 x the "
+          "strength, every 10 m bin within 7 %: its far-field tension does not hinge on the frictionless bed.", ""]
     L += prefracture_section(([("baseline", base0)] if base0 is not None else [])
                              + [(undercut_label(p["params"]), p) for p in under.values()],
                              doc_dir, "seed_undercut_prefracture", "submarine undercuts: the settled state")
