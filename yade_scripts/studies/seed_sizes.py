@@ -663,26 +663,23 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
 def notch_section(points: dict, doc_dir: Path) -> list[str]:
     """The notch-depth series: per depth the ensembles, where the fractures sit, the pre-fracture peak, and
     Welch differences against depth 0."""
-    order = sorted(points.items(), key=lambda kv: kv[1]["params"].get("undercut.front_depth", 0.0))
-    L = prefracture_section([(f"notch {p['params'].get('undercut.front_depth', 0.0):g} m", p) for _, p in order],
-                            doc_dir, "seed_notch_prefracture", "waterline notch: the settled state")
+    order = sorted(((p["params"].get("undercut.front_depth", 0.0), p) for p in points.values()), key=lambda t: t[0])
+    rows = [(f"notch {depth:g} m", p) for depth, p in order]
+    L = prefracture_section(rows, doc_dir, "seed_notch_prefracture", "waterline notch: the settled state")
     L += ["| notch depth (m) | Scale (m) | members (done of planned) | broken (%) mean [95 %] | "
           + " | ".join(f"{a:.0f}-{b:.0f} m: broken per 100 m of front mean [95 %]" for a, b in BANDS) + " |",
           "|---|---|---|---|" + "---|" * len(BANDS)]
-    for pid, p in order:
-        L.append(f"| {p['params'].get('undercut.front_depth', 0.0):g} | {p['scale']:g} | {members_text(p)} | "
-                 f"{fmt_e(ensemble(p, 'broken_percent'))} | "
+    for depth, p in order:
+        L.append(f"| {depth:g} | {p['scale']:g} | {members_text(p)} | {fmt_e(ensemble(p, 'broken_percent'))} | "
                  + " | ".join(fmt_e(band_ensemble(p, b), 1) for b in BANDS) + " |")
     L.append("")
     base = order[0][1] if order else None
     if base is not None and base["members"]:
-        for pid, p in order[1:]:
-            L += [f"* notch {p['params'].get('undercut.front_depth', 0.0):g} m against none, {line}."
-                  for line in difference_lines(base, p)]
+        for lab, p in rows[1:]:
+            L += [f"* {lab} against none, {line}." for line in difference_lines(base, p)]
         L.append("")
     if any(p["members"] for _, p in order):
-        plot_profiles([(f"notch {p['params'].get('undercut.front_depth', 0.0):g} m", p) for _, p in order],
-                      doc_dir / "seed_notch_profile.png", "baseline: where the bonds break")
+        plot_profiles(rows, doc_dir / "seed_notch_profile.png", "baseline: where the bonds break")
         L += [f"![notch profiles]({doc_dir.name}/seed_notch_profile.png)", ""]
     return L
 
@@ -704,7 +701,7 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
 
     L = [*PRE_HEAD]
     for lab, p in rows:
-        over = [m["prefracture_over"] for m in p["members"] if m.get("prefracture_over") is not None]
+        over = member_values(p, "prefracture_over")
         broke = member_values(p, "broken_percent")
         L.append(f"| {lab} | {p['scale']:g} | {members_text(p)} | {fmt_e(ensemble(p, 'prefracture_peak'), 2)} | "
                  f"{fmt_e(ensemble(p, 'prefracture_peak_at'), 0)} | {fmt_e(ensemble(p, 'prefracture_half_m'), 0)} | "
@@ -954,7 +951,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
                              + [(undercut_label(p["params"]), p) for p in under.values()],
                              doc_dir, "seed_undercut_prefracture", "submarine undercuts: the settled state")
     L += ["*After fracture*:", ""]
-    L += scenario_section(data.get("ens_baseline_undercuts", {}), base0,
+    L += scenario_section(under, base0,
                           lambda pid, p: f"{undercut_label(p['params'])} against the baseline")
     # ------------------------------------------------------------ part 3
     L += ["### Part 3: the finer sizes", "",
