@@ -109,10 +109,21 @@ def test_report_numbers_follow_the_ensembles(tmp_path):
         f"**Part 2b ({pc2b.part.title}) is incomplete (2 of 5 runs)**: its remaining runs were not reached yet "
         "(`make study-seed` goes on with them); its 3 runs left need 4.5 core-hours (1 session of 3 h on 2 "
         "cores; 7.5 for all 5).")
+    # at a measured 2 x the estimate the 3 runs left take 9 core-hours: 4.5 h of wall time on 2 cores, 2 sessions
+    assert ss.missing_line(pc2b.part, [{"p": dict(point(5.0, [0.1, 0.12]), planned=5)}], pc2b,
+                           (2.0, "its 2 runs done")).endswith(
+        "7.5 for all 5); at the 2.00 x the estimate that its 2 runs done measured (median), 9.0 core-hours "
+        "(2 sessions).")
     n_runs = sum(len(p["members"]) for pts in data.values() for p in pts.values())
     assert f"the runs done measured 3.30 us per particle-step over {n_runs} runs)" in text   # no point of the plan
     data["ens_baseline_notch"]["front_depth=30"]["est_us"] = 10.0                             # one that has one
     assert ss.measured_cost_words(data) == f"3.30 us per particle-step over {n_runs} runs, 0.33 x the estimate (median)"
+    # the part's own runs give its ratio; a part without runs takes every run's
+    notch = [data["ens_baseline_notch"]]
+    n_notch = len(data["ens_baseline_notch"]["front_depth=30"]["members"])
+    assert ss.part_cost_ratio(notch, data) == (pytest.approx(0.33), f"its {n_notch} run{'' if n_notch == 1 else 's'} done")
+    assert ss.part_cost_ratio([{}], data) == (pytest.approx(0.33), f"all {n_notch} runs done")
+    assert ss.part_cost_ratio([{}], {}) is None
     n = sum(len(p["members"]) for pts in data.values() for p in pts.values())
     assert f"All {n} runs: {n * 600 / 3600:.1f} core-hours of time stepping." in text
     for fig in ("seed_size_trend.png", "seed_notch_profile.png", "seed_notch_prefracture.png"):

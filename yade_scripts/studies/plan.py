@@ -108,6 +108,11 @@ class PartCost:
                for p in self.points]
         return PartCost(self.part, [p for p in pts if p.members])
 
+    def scaled(self, ratio: float) -> "PartCost":
+        """The same runs with every run's hours times ``ratio`` (a measured cost over the estimate)."""
+        return PartCost(self.part, [PointCost(**{**p.__dict__, "hours": p.hours * ratio, "us": p.us * ratio})
+                                    for p in self.points])
+
     @property
     def minimum_core_hours(self) -> float:
         """With 3 members at the points whose one run costs more than COSTLY_RUN_HOURS (the study's floor)."""

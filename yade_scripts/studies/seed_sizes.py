@@ -527,9 +527,10 @@ def _done(points: dict) -> tuple[int, int]:
     return sum(len(p["members"]) for p in points.values()), sum(p["planned"] for p in points.values())
 
 
-def missing_line(part, points_by_sweep: list[dict], cost) -> str | None:
+def missing_line(part, points_by_sweep: list[dict], cost, measured: tuple[float, str] | None = None) -> str | None:
     """"missing" / "incomplete" and why, for a part whose points lack members; None when complete.
-    ``points_by_sweep``: the collected points of each of ``part.sweeps``, in that order."""
+    ``points_by_sweep``: the collected points of each of ``part.sweeps``, in that order; ``measured``: (the
+    runs done's cost over the estimate, which runs measured it), to give the runs left at that cost too."""
     done = sum(_done(p)[0] for p in points_by_sweep)
     planned = sum(_done(p)[1] for p in points_by_sweep)
     if planned and done >= planned:
@@ -548,6 +549,12 @@ def missing_line(part, points_by_sweep: list[dict], cost) -> str | None:
                     f"({left.sessions()} session{'' if left.sessions() == 1 else 's'} of {cplan.SESSION_HOURS:g} h "
                     f"on {cplan.MACHINE_CORES} cores; "
                     f"{cplan.fmt_h(cost.core_hours)} for all {cost.runs})")
+        if measured is not None and left.runs:
+            ratio, who = measured
+            at = left.scaled(ratio)
+            cost_txt += (f"; at the {ratio:.2f} x the estimate that {who} measured (median), "
+                         f"{cplan.fmt_h(at.core_hours)} core-hours ({at.sessions()} "
+                         f"session{'' if at.sessions() == 1 else 's'})")
     state = "missing" if done == 0 else f"incomplete ({done} of {planned} runs)"
     return f"**Part {part.key} ({part.title}) is {state}**: {why}{cost_txt}."
 
@@ -887,7 +894,8 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "porosity 0) and with HiDEM v2.1.1's model (`model.preset = \"hidem_v2\"`). *Wall zone*: the held "
           f"upstream band and the {WALL:.0f} m of free ice downstream of it (320-400 m from the front); the fixed "
           "strip's upstream boundary should break none there at every size.", ""]
-    miss = missing_line(cplan.PARTS[0], [data.get(s, {}) for s in cplan.PARTS[0].sweeps], cost_of.get("1"))
+    pp = [data.get(s, {}) for s in cplan.PARTS[0].sweeps]
+    miss = missing_line(cplan.PARTS[0], pp, cost_of.get("1"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     part1 = ("ens_sizes_seed", "ens_sizes_hidem", "ens_sizes_fine")
@@ -898,7 +906,8 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           + ", ".join(f"{0.05 / (s * 2 ** (1 / 6)):.4f} rad^-1 at Scale {s:g} m" for s in (6.0, 5.0, 4.0, 3.5, 1.75))
           + ". The control keeps HiDEM's model and holds the weight at its Scale 4 m value (0.0111 rad^-1) at every "
           "size: the difference of the two exponents is the part of HiDEM's size trend that its 1/L weight makes.", ""]
-    miss = missing_line(cplan.PARTS[1], [data.get("ens_sizes_hidem_weight4", {})], cost_of.get("1b"))
+    pp = [data.get("ens_sizes_hidem_weight4", {})]
+    miss = missing_line(cplan.PARTS[1], pp, cost_of.get("1b"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     lines, fits_w = size_section(data, ("ens_sizes_hidem_weight4",), doc_dir, "seed_weight")
@@ -924,7 +933,8 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "and 30 m. *Before fracture*: the largest along-flow stress at the ice surface over the lattice's "
           "tensile strength (`python -m postprocess.prefracture`, the settled frame).", ""]
     L += baseline_check_lines(doc_dir)
-    miss = missing_line(cplan.PARTS[2], [data.get("ens_baseline_notch", {})], cost_of.get("2"))
+    pp = [data.get("ens_baseline_notch", {})]
+    miss = missing_line(cplan.PARTS[2], pp, cost_of.get("2"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     notch = data.get("ens_baseline_notch", {})
@@ -934,7 +944,8 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "A front-wide undercut at the bed (wedge 40 m deep, 60 m high), a strong one (80 m x 120 m), and a plume "
           "(30 m wide, 80 m x 120 m) centred on the side y = 0, against the baseline (the notch series' depth 0), "
           "Scale 5 m.", ""]
-    miss = missing_line(cplan.PARTS[3], [data.get("ens_baseline_undercuts", {})], cost_of.get("2b"))
+    pp = [data.get("ens_baseline_undercuts", {})]
+    miss = missing_line(cplan.PARTS[3], pp, cost_of.get("2b"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     base0 = next((p for p in notch.values() if p["params"].get("undercut.front_depth", 0.0) == 0.0), None)
@@ -957,13 +968,15 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += ["### Part 3: the finer sizes", "",
           "HiDEM Scale 3 and 2.5 m on the fixed strip, both arms; their points join part 1's table and fits above "
           "once they exist.", ""]
-    miss = missing_line(cplan.PARTS[4], [data.get("ens_sizes_fine", {})], cost_of.get("3"))
+    pp = [data.get("ens_sizes_fine", {})]
+    miss = missing_line(cplan.PARTS[4], pp, cost_of.get("3"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     L += ["### Part 3b: the smoothed surface", "",
           "The baseline with the 30 m notch, grooved against median-filtered 51 x 51 (the seed's Fig. S4), at "
           "Scale 2.5 m.", ""]
-    miss = missing_line(cplan.PARTS[5], [data.get("ens_smoothed", {})], cost_of.get("3b"))
+    pp = [data.get("ens_smoothed", {})]
+    miss = missing_line(cplan.PARTS[5], pp, cost_of.get("3b"), part_cost_ratio(pp, data))
     if miss:
         L += [miss, ""]
     sm = data.get("ens_smoothed", {})
@@ -992,10 +1005,25 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     return L
 
 
+def cost_ratios(points: list[dict]) -> list[float]:
+    """Each member's measured cost per particle-step over its point's estimate (``est_us``)."""
+    return [m["us_per_particle_step"] / p["est_us"] for p in points
+            for m in p["members"] if p.get("est_us") and m.get("us_per_particle_step")]
+
+
+def part_cost_ratio(part_points: list[dict], data: dict) -> tuple[float, str] | None:
+    """(median measured / estimated cost, whose runs): the part's own runs where it has any, else all runs
+    done; None when no run measured one."""
+    own = cost_ratios([p for pts in part_points for p in pts.values()])
+    if own:
+        return float(np.median(own)), f"its {len(own)} run{'' if len(own) == 1 else 's'} done"
+    every = cost_ratios([p for pts in data.values() for p in pts.values()])
+    return (float(np.median(every)), f"all {len(every)} runs done") if every else None
+
+
 def measured_cost_words(data: dict) -> str:
     """The runs done's cost per particle-step against the estimate of their points, as words."""
-    ratios = [m["us_per_particle_step"] / p["est_us"] for pts in data.values() for p in pts.values()
-              for m in p["members"] if p.get("est_us") and m.get("us_per_particle_step")]
+    ratios = cost_ratios([p for pts in data.values() for p in pts.values()])
     us = [m["us_per_particle_step"] for pts in data.values() for p in pts.values() for m in p["members"]
           if m.get("us_per_particle_step")]
     if not us:
