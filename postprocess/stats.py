@@ -10,6 +10,11 @@ scipy.stats.t; the textbook formulas, each with its degrees of freedom:
 * **difference of two ensembles** (Welch 1947, Satterthwaite 1946): d = m_b - m_a,
   se = sqrt(s_a^2/n_a + s_b^2/n_b), nu = se^4 / [(s_a^2/n_a)^2/(n_a - 1) + (s_b^2/n_b)^2/(n_b - 1)],
   interval d +- t(1 - a/2; nu) se.
+* **difference of paired ensembles** (Student's paired t): where member k of both sides shares what varies
+  between members (the same seed: the same lattice shift, weak-bond pattern and settling draw), the
+  differences d_k = b_k - a_k form one ensemble, interval mean(d) +- t(1 - a/2; n - 1) s_d / sqrt(n). The
+  share of the spread the two sides have in common cancels, so it is narrower than Welch's when the seed
+  moves both sides alike, and valid whether or not it does.
 * **power law y = A x^b through ensemble means** (weighted least squares on logs): y_i = ln m_i with
   variance v_i = (se_i / m_i)^2 (the delta method), weights w_i = 1 / v_i, u_i = ln x_i,
   b = sum w (u - u_w)(y - y_w) / S, S = sum w (u - u_w)^2, so b = sum c_i y_i with c_i = w_i (u_i - u_w) / S
@@ -135,6 +140,16 @@ def welch_interval(a, b, level: float = LEVEL) -> Interval:
         return _interval(d, 0.0, math.inf, ea.n + eb.n, level)
     dof = se2 ** 2 / (va ** 2 / (ea.n - 1) + vb ** 2 / (eb.n - 1))
     return _interval(d, math.sqrt(se2), dof, ea.n + eb.n, level)
+
+
+def paired_interval(a, b, level: float = LEVEL) -> Interval:
+    """The mean of the paired differences b_k - a_k with its Student interval (n - 1 dof): member k of ``a``
+    and of ``b`` must share their seed. NaN interval with fewer than two pairs; raises ValueError when the
+    sides differ in length."""
+    a, b = (np.asarray([float(x) for x in v], dtype=float) for v in (a, b))
+    if a.shape != b.shape:
+        raise ValueError(f"paired_interval: {len(a)} and {len(b)} members cannot be paired one to one")
+    return mean_interval(b - a, level).interval if len(a) else _interval(math.nan, math.nan, 0, 0, level)
 
 
 def ratio_interval(a, b, level: float = LEVEL) -> Interval:

@@ -46,6 +46,35 @@ def test_welch_with_equal_sizes_and_variances_is_students_pooled_interval():
     assert d.dof == pytest.approx(10.0) and d.value == pytest.approx(1.0)
 
 
+def test_paired_interval_is_students_interval_of_the_differences():
+    """Pairs (1, 2), (2, 3.5), (3, 4), (4, 6), (5, 6.5): differences 1, 1.5, 1, 2, 1.5, mean 1.4, s = 0.41833,
+    se = 0.18708, half-width 2.776 x 0.18708 = 0.5194 (4 dof). Welch on the same values (side sds 1.58
+    and 1.85, mostly the seed's common share; 7.8 dof) is 4.85 x wider."""
+    a, b = [1.0, 2.0, 3.0, 4.0, 5.0], [2.0, 3.5, 4.0, 6.0, 6.5]
+    d = stats.paired_interval(a, b)
+    assert d.value == pytest.approx(1.4) and d.dof == 4 and d.se == pytest.approx(0.187083, rel=1e-5)
+    assert (d.lo, d.hi) == pytest.approx((0.8806, 1.9194), abs=1e-4)
+    w = stats.welch_interval(a, b)
+    assert w.value == pytest.approx(d.value) and w.half / d.half == pytest.approx(4.85, abs=0.01)
+    assert not stats.paired_interval([1.0], [2.0]).finite
+    with pytest.raises(ValueError, match="3 and 2 members"):
+        stats.paired_interval([1, 2, 3], [1, 2])
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_paired_interval_covers_the_truth_with_a_shared_seed_effect(n):
+    """1000 synthetic pairs with a seed effect shared by both sides (sd 1) and each side's own noise
+    (sd 0.3): the paired interval covers the true difference 95 % (+- 2 %) of the time."""
+    rng = np.random.default_rng(20261224 + n)
+    hits = 0
+    for _ in range(1000):
+        shared = rng.normal(0.0, 1.0, n)
+        a = 1.0 + shared + rng.normal(0.0, 0.3, n)
+        b = 1.5 + shared + rng.normal(0.0, 0.3, n)
+        hits += stats.paired_interval(a, b).contains(0.5)
+    assert abs(hits / 1000 - 0.95) < 0.02, hits
+
+
 def test_power_law_through_exact_means_recovers_the_exponent_and_the_textbook_se():
     """Means exactly 2 x^-1.5 at x = e^0, e^1, e^2, each with a relative se of 0.1 (n = 5): weights 100, so
     S = 100 x 2 = 200 and se(b) = 1/sqrt(200) = 0.0707; c = (-1, 0, 1)/2 gives nu = 2 (n - 1) = 8."""

@@ -330,7 +330,7 @@ def test_early_share_counts_breaks_within_the_first_tenth_of_a_second():
 
 def test_before_fracture_section_compares_each_scenario_with_the_baseline(tmp_path):
     """The undercut table before fracture: each point's settled peak (mean and Student interval), the runs that
-    broke any bond, the share broken early; the peak's Welch difference against the baseline; the map."""
+    broke any bond, the share broken early; the peak's Welch and paired differences against the baseline; the map."""
     base = dict(members=[member(0.0, seed=k, pre=0.21 + d) for k, d in enumerate(SPREAD * 0.1)], planned=5,
                 scale=5.0, arm="seed's words", params={})
     strong = dict(members=[member(0.01, seed=k, pre=1.2 + d) for k, d in enumerate(THREE)], planned=5, scale=5.0,
@@ -342,8 +342,11 @@ def test_before_fracture_section_compares_each_scenario_with_the_baseline(tmp_pa
     assert ss.fmt_range([97.1, 100.0, 100.0]) == "99 (97-100)" and ss.fmt_range([80.0]) == "80 (1 member)"
     assert "| baseline | 5 | 5 of 5 |" in text and "| 0 of 5 | - |" in text
     w = stats.welch_interval([0.21 + d for d in SPREAD * 0.1], [1.2 + d for d in THREE])
+    # the strong point's 3 members share seeds 0-2 with the baseline's first 3: 3 pairs, 2 dof
+    pw = stats.paired_interval([0.21 + d for d in SPREAD[:3] * 0.1], [1.2 + d for d in THREE])
     assert (f"* `strong` against baseline, largest surface stress before fracture / strength: raises it, "
-            f"difference {w.text(2)} (Welch, {w.dof:.1f} dof).") in text
+            f"difference {w.text(2)} (Welch, {w.dof:.1f} dof); paired by seed (3 pairs): raises it, difference "
+            f"{pw.text(2)} (2 dof).") in text
     assert (tmp_path / "pre.png").stat().st_size > 10_000
 
 
@@ -352,3 +355,33 @@ def test_undercut_labels_name_the_scenario():
                               "undercut.plume_y": []}) == "undercut 80 x 120 m"
     assert ss.undercut_label({"undercut.front_depth": 0.0, "undercut.plume_y": [0.0]}) == "plume at y = 0 m"
     assert ss.undercut_label({}) == "no undercut"
+
+
+def test_members_pair_by_seed_and_the_paired_interval_follows_welch():
+    """Members with the same run.seed draw the same microstructure, so member k of two points is a pair. A seed
+    effect shared by both sides (0.0-0.4) and a constant rise of 0.1 (+- 0.01): Welch cannot tell the rise
+    from the spread, the paired interval (the differences' Student interval, 3 dof) can."""
+    shared = [0.0, 0.4, 0.1, 0.3]
+    rise = [0.11, 0.09, 0.10, 0.10]
+
+    def pt(vals, seeds):
+        return dict(members=[member(v, seed=k) for v, k in zip(vals, seeds)], planned=5, scale=5.0,
+                    arm="seed's words", params={})
+
+    base = pt([1.0 + s for s in shared], [0, 1, 2, 3])
+    order = [3, 1, 0, 2]                                                  # members in another order
+    up = pt([1.0 + shared[k] + rise[k] for k in order], order)
+    a, b = ss.paired_values(base, up, "broken_percent")
+    assert a == pytest.approx([1.0 + s for s in shared]) and b == pytest.approx([x + r for x, r in zip(a, rise)])
+    assert ss.paired_values(base, pt(b, [10, 11, 12, 13]), "broken_percent") == ([], [])   # other seeds
+    iv = stats.paired_interval(a, b)
+    w = stats.welch_interval(a, b)
+    assert stats.relation(w, 0.0) == "contains" and stats.relation(iv, 0.0) == "above"
+    assert ss.difference_lines(base, up)[0] == (
+        f"broken bonds (%): no difference at 95 %, difference {w.text(2)} (Welch, {w.dof:.1f} dof); "
+        f"paired by seed (4 pairs): raises it, difference {iv.text(2)} (3 dof)")
+    # pairs that all differ alike carry no spread, one pair no interval: no paired clause
+    assert ss.paired_words([1.0, 2.0], [1.5, 2.5]) is None and ss.paired_words([1.0], [2.0]) is None
+    # a side without spread: pairing prints the Welch interval again, so it is left out
+    flat = [0.0, 0.0, 0.0, 0.0]
+    assert ss.paired_words(flat, b, stats.welch_interval(flat, b)) is None

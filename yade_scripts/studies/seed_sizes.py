@@ -387,16 +387,56 @@ def difference_words(iv, what: str, unit: str = "", members: tuple | None = None
     return f"{what}: {verdict}, difference {iv.text(2)}{unit} (Welch, {iv.dof:.1f} dof)"
 
 
+def paired_values(base: dict, point: dict, key: str) -> tuple[list, list]:
+    """One measure's values of the members of ``base`` and ``point`` that share their run.seed, in pairs
+    (ordered by seed). The seed draws the lattice origin shift and the weak-bond pattern, and a sweep's
+    replicate k runs with the base seed + k at every point, so the same seed is the same microstructure in
+    both scenarios. Members without a finite value give no pair."""
+    def by_seed(p: dict) -> dict:
+        return {m["seed"]: m[key] for m in p["members"]
+                if m.get("seed") is not None and m.get(key) is not None and math.isfinite(m[key])}
+
+    a, b = by_seed(base), by_seed(point)
+    common = sorted(set(a) & set(b))
+    return [a[k] for k in common], [b[k] for k in common]
+
+
+def paired_words(a: list, b: list, welch=None) -> str | None:
+    """The paired difference b - a (postprocess.stats.paired_interval) read from its interval, as a clause to
+    follow a Welch sentence; None with fewer than two pairs, when every pair differs alike (no spread of the
+    differences to build an interval from), or when it prints as the Welch interval ``welch`` does (one side
+    without spread: pairing changes nothing)."""
+    from postprocess.stats import paired_interval, relation
+
+    if len(a) < 2 or len({round(y - x, 12) for x, y in zip(a, b)}) < 2:
+        return None
+    iv = paired_interval(a, b)
+    if welch is not None and welch.text(2) == iv.text(2):
+        return None
+    return (f"paired by seed ({len(a)} pairs): {INTERVAL_VERDICT[relation(iv, 0.0)]}, difference {iv.text(2)} "
+            f"({iv.dof:.0f} dof)")
+
+
+def welch_with_paired(base: dict, point: dict, key: str, what: str) -> str:
+    """``point`` against ``base`` in one measure: the Welch sentence (:func:`difference_words`), with the paired
+    clause (:func:`paired_words`) where members of the two pair by seed and pairing narrows the interval."""
+    from postprocess import stats
+
+    a, b = member_values(base, key), member_values(point, key)
+    w = stats.welch_interval(a, b)
+    line = difference_words(w, what, members=(a, b))
+    pw = paired_words(*paired_values(base, point, key), welch=w)
+    return f"{line}; {pw}" if pw else line
+
+
 def difference_lines(base: dict, point: dict) -> list[str]:
     """``point`` against ``base`` in the measures every scenario is compared in (all broken bonds, and those
     more than 100 m from the front): one difference_words line per measure both sides have members of."""
-    from postprocess import stats
-
     out = []
     for key, words in (("broken_percent", "broken bonds (%)"), ("far_per_100m", MEASURES["far_per_100m"])):
         a, b = member_values(base, key), member_values(point, key)
         if a and b:
-            out.append(difference_words(stats.welch_interval(a, b), words, members=(a, b)))
+            out.append(welch_with_paired(base, point, key, words))
             if key == "broken_percent":
                 line = any_break_words(a, b)
                 if line:
@@ -703,9 +743,7 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
     surface stress against the lattice's strength (postprocess.prefracture: the largest along-flow stress at
     the surface above sea level, the extent of the surface at 0.5 and 1 x the strength, the bonds at eps_c),
     how many runs broke any bond, and the share of their breaks within :data:`EARLY` of the switch; Welch
-    differences of the peak against the reference; the map ``doc_dir/<stem>.png``."""
-    from postprocess import stats
-
+    (and paired) differences of the peak against the reference; the map ``doc_dir/<stem>.png``."""
     L = [*PRE_HEAD]
     for lab, p in rows:
         over = member_values(p, "prefracture_over")
@@ -718,10 +756,9 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
     if rows and rows[0][1]["members"]:
         ref_lab, ref = rows[0]
         for lab, p in rows[1:]:
-            a, b = member_values(ref, "prefracture_peak"), member_values(p, "prefracture_peak")
-            if a and b:
-                L.append("* " + difference_words(stats.welch_interval(a, b), f"{lab} against {ref_lab}, largest "
-                                                 "surface stress before fracture / strength") + ".")
+            if member_values(ref, "prefracture_peak") and member_values(p, "prefracture_peak"):
+                L.append("* " + welch_with_paired(ref, p, "prefracture_peak", f"{lab} against {ref_lab}, largest "
+                                                  "surface stress before fracture / strength") + ".")
         L.append("")
     if any(m.get("prefracture_profile") is not None for _, p in rows for m in p["members"]):
         plot_prefracture(rows, doc_dir / f"{stem}.png", title)
@@ -868,8 +905,9 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
          "that is not pre-broken (`configs/study/baseline.toml`). Every table gives each point's members, mean "
          "and 95 % interval (Student); fits of broken % ~ Scale^b run through the ensemble means weighted by "
          "their standard errors (the interval is the wider of the ensembles' own, Satterthwaite degrees of "
-         "freedom, and the residual one, k - 2 degrees of freedom); differences are Welch intervals; how often a "
-         "run breaks any bond is compared by Fisher's exact odds-ratio interval and, where every run of both "
+         "freedom, and the residual one, k - 2 degrees of freedom); differences are Welch intervals and, where "
+         "the two points' members share their seeds (the same run.seed: the same lattice shift and weak-bond "
+         "pattern), also the paired Student interval of the differences; how often a run breaks any bond is compared by Fisher's exact odds-ratio interval and, where every run of both "
          "sides broke bonds, the broken share also as the ratio of the geometric means (Welch on the logs); every "
          "verdict below is read from an interval. The previous block, one run per point on a 30 m strip with "
          "the notch, is in git history (commit 0cc67fa).", ""]
