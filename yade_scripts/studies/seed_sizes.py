@@ -214,6 +214,7 @@ def describe(run_dir: Path) -> dict | None:
     xm = 0.5 * (x0[pairs[:, 0], 0] + x0[pairs[:, 1], 0])
     dist = front - xm
     wall = xm - x0[:, 0].min() <= cfg.boundary.fix_upstream + WALL
+    held = x0[:, 0] < x0[:, 0].min() + cfg.boundary.fix_upstream   # the held band (glacier_setup.packing)
     free = broken & ~wall
     s.update(
         dir=folder.path, id=folder.path.name, seed=cfg.run.seed, scale=cfg.hidem_scale, width=width,
@@ -221,6 +222,8 @@ def describe(run_dir: Path) -> dict | None:
         front_per_100m=100.0 * int(np.sum(broken & (dist <= FRONT))) / width,
         far_per_100m=100.0 * int(np.sum(free & (dist > FAR))) / width,
         wall_per_100m=100.0 * int(np.sum(broken & wall)) / width,
+        wall_broken=int(np.sum(broken & wall)),
+        wall_held_broken=int(np.sum(broken & held[pairs[:, 0]] & held[pairs[:, 1]])),
         bands={b: 100.0 * int(np.sum(free & (dist >= b[0]) & (dist < b[1]))) / width for b in BANDS},
         furthest_broken=float(dist[free].max()) if free.any() else None,
         prefracture_peak=None if pre is None else pre["peak_ratio"],
@@ -685,6 +688,9 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
             arms.setdefault(p["arm"], []).append((name, pid, p))
     rows = [point_row(pid, p) for a in arms.values() for _, pid, p in sorted(a, key=lambda t: -t[2]["scale"])]
     L += [*POINT_HEAD, *rows, ""]
+    bl = [ln for arm, a in arms.items()
+          for ln in boundary_lines(arm, [p for _, _, p in sorted(a, key=lambda t: -t[2]["scale"])])]
+    L += bl + [""] if bl else []
     fits: dict = {}
     for key, words in MEASURES.items():
         series = []
@@ -705,6 +711,34 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
             plot_trend(series, key, doc_dir / f"{stem}_trend.png")
             L += ["", f"![size trend]({doc_dir.name}/{stem}_trend.png)", ""]
     return L + [""], fits
+
+
+def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
+    """The upstream boundary's check for one arm (``pts``: its points, largest Scale first): per size the runs
+    that broke any bond in the wall zone, those bonds split into the ones with both ends in the held band and
+    the rest, and how often a run breaks any there (Clopper-Pearson, 95 %)."""
+    from postprocess.stats import clopper_pearson
+
+    per = [(p["scale"], member_values(p, "wall_per_100m")) for p in pts]
+    runs = [v for _, vals in per for v in vals]
+    if not runs:
+        return []
+    k = sum(v > 0 for v in runs)
+    lo, hi = clopper_pearson(k, len(runs))
+    sizes = ", ".join(f"{s:g} m {sum(v > 0 for v in vals)} of {len(vals)}" for s, vals in per if vals)
+    head = f"* {arm}, the upstream boundary: runs that broke any bond in the wall zone: {sizes}"
+    if k == 0:
+        return [f"{head}: none at any size; a run that breaks any there is rarer than {100 * hi:.0f} % (95 %, "
+                "Clopper-Pearson)."]
+    ms = [m for p in pts for m in p["members"] if (m.get("wall_per_100m") or 0) > 0]
+    n_b = [m.get("wall_broken") for m in ms]
+    n_h = [m.get("wall_held_broken") for m in ms]
+    split = ""
+    if all(v is not None for v in n_b + n_h):
+        split = (f"; of their {sum(n_b)} bonds {sum(n_h)} have both ends in the held band (held along the flow, "
+                 f"free to rotate) and {sum(n_b) - sum(n_h)} lie downstream of it")
+    return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}; "
+            "the boundary is not clear of breaks at every size."]
 
 
 def notch_section(points: dict, doc_dir: Path) -> list[str]:
