@@ -54,6 +54,23 @@ def reference(tmp_path_factory):
 # ---------------------------------------------------------------- checkpoints and resume
 
 @pytest.mark.yade
+def test_writing_checkpoints_leaves_the_trajectory_bit_for_bit(tmp_path, reference):
+    """A run that writes a checkpoint between every chunk of O.run (run.checkpoint_interval = 1e-6 s of wall
+    time) ends bit for bit where the uninterrupted run without checkpoints ends: O.save and the terms'
+    state_dict read the scene and change nothing in it (same positions, broken bonds, energy series)."""
+    out = tmp_path / "run"
+    p = start_run(out, checkpoint=1e-6)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 0, err
+    n_written = (out / "log.txt").read_text().count("checkpoint at t = ")
+    assert n_written >= 5, f"only {n_written} checkpoints were written"
+    got = final_frame(out)
+    assert got["time"] == reference["time"] and np.array_equal(got["broken"], reference["broken"])
+    assert np.array_equal(got["position"], reference["position"])
+    assert np.array_equal(got["series"], reference["series"])
+
+
+@pytest.mark.yade
 def test_sigkill_then_resume_matches_uninterrupted_run(tmp_path, reference):
     """SIGKILL in the middle, --resume to the end: same broken bonds, positions equal to round-off.
 
