@@ -767,7 +767,8 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
 
 PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface stress / strength, mean [95 %] | "
             "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
-            "surface at >= 1 x strength (m), mean [95 %] | bonds at eps_c before fracture, largest member | runs "
+            "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain alone, "
+            "without the rule's rotation term), largest member | runs "
             f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
             "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|"]
 
