@@ -397,10 +397,9 @@ def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
         return dict(members=ms, planned=5, scale=scale, arm="seed's words", params={})
 
     lines = ss.boundary_lines("seed's words", [pt(6.0, [0.0, 0.0]), pt(4.0, [12.9, 0.0], held=4)])
-    lo, hi = 1 - 0.975 ** 0.25, 0.8059
-    assert stats.clopper_pearson(1, 4) == pytest.approx((lo, hi), abs=1e-4)
-    assert lines == [f"* seed's words, the upstream boundary: runs that broke any bond in the wall zone: 6 m 0 of 2, "
-                     f"4 m 1 of 2: 1 of 4 runs (0.63-81 % of runs, 95 %, Clopper-Pearson); of "
+    assert stats.clopper_pearson(1, 4) == pytest.approx((1 - 0.975 ** 0.25, 0.8059), abs=1e-4)   # 0.63 %, 81 %
+    assert lines == ["* seed's words, the upstream boundary: runs that broke any bond in the wall zone: 6 m 0 of 2, "
+                     "4 m 1 of 2: 1 of 4 runs (0.63-81 % of runs, 95 %, Clopper-Pearson); of "
                      "their 4 bonds 4 have both ends in the held band (held along the flow, free to rotate) and 0 lie "
                      "downstream of it; the boundary is not clear of breaks at every size."]
     # archived members without the split: the counts stand, the split is left out
