@@ -196,3 +196,19 @@ def largest_by_distance(distance: np.ndarray, value: np.ndarray, bin_width: floa
     ok = (k >= 0) & (k < len(out))
     np.fmax.at(out, k[ok], np.asarray(value, dtype=float)[ok])
     return 0.5 * (edges[:-1] + edges[1:]), out
+
+
+def rule_load(frame: dict, pairs: np.ndarray, length0: np.ndarray, fracture) -> np.ndarray | None:
+    """Every bond's load in the breakage rule (1): eps + w |theta_i - theta_j|, which breaks the bond at
+    ``fracture.strain_threshold`` (seed eq. S2; HiDEM v2.1.1's wave2.f90 form with w = bending_weight x 1 m / L,
+    ``fracture.rule = "hidem_v2"``), from a frame's bond strains and orientations; the rotation measure is
+    ``fracture.rotation_measure`` (glacier_setup.physics.relative_rotation). None when the frame has no
+    orientations (frames written before they were stored, a failed run's last-good frame)."""
+    from glacier_setup import physics as ph
+
+    if "orientation" not in frame:
+        return None
+    w = ph.bending_weights(fracture.rule, fracture.bending_weight, length0)
+    rot = ph.relative_rotation(np.asarray(frame["orientation"], float), pairs, fracture.rotation_measure)
+    return ph.breakage_load(np.asarray(frame["bond_strain"], float), rot,
+                            fracture.bending_weight if w is None else w)

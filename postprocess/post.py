@@ -426,7 +426,7 @@ def post_run(run_dir: Path, window: float = 1.0, threshold: float = 0.01, vtk: b
         if vtk:
             from .vtk import write_vtk
 
-            write_vtk(rd, out / "vtk")
+            write_vtk(rd, out / "vtk", rd.config.fracture)
         if gis or (gis is None and rd.config.scene.kind == "grid"):
             from .gis import write_gis
 

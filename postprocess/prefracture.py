@@ -14,7 +14,10 @@ the along-flow tension at the ice surface against the distance from the front:
   (n_x^2 - nu_xy n_y^2 - nu_xz n_z^2) (:func:`glacier_setup.theory.lattice_failure_stress`; HCP 0.30 MPa,
   FCC 0.73 MPa at E = 1 GPa, eps_c = 3e-4; weak bonds lower it, to 0.57 x on the porous HCP bulk,
   docs/hidem.md);
-* the bonds at or above eps_c in that frame anywhere (they break in the first steps of the fracture phase).
+* the bonds at or above eps_c in that frame anywhere (they break in the first steps of the fracture phase):
+  by their strain alone, and, where the frame holds the particles' orientations, by the breakage rule's
+  load eps + w |theta_i - theta_j| (:func:`postprocess.metrics.rule_load`), with the most loaded bond's
+  load and its rotation term w |theta_i - theta_j| over eps_c.
 
 A scene passes as "loaded, not pre-broken" when a zone of the surface, not one bin, carries a sizeable
 fraction of the strength (:data:`ZONE`) while no bond starts above eps_c; the numbers are written, the
@@ -73,7 +76,7 @@ def check(run_dir, bin_width: float = BIN, max_distance: float | None = None) ->
         if k is None:
             raise ValueError(f"{run_dir}: no frame at or before fracture.after_time = {cfg.fracture.after_time} s")
         fr = rd.frame(k)
-        pairs, x0 = rd.pairs, rd.position0
+        pairs, x0, length0 = rd.pairs, rd.position0, rd.length0
         fixed = rd.fixed
         d = float(rd.attrs["particle_diameter"])
         front = float(rd.attrs.get("front_x", np.nan))
@@ -100,6 +103,14 @@ def check(run_dir, bin_width: float = BIN, max_distance: float | None = None) ->
                                last_m=float(centres[hot].max() + 0.5 * bin_width) if hot.any() else None,
                                surface_share=float(np.mean(sxx >= z * lc["strength"])) if len(sxx) else 0.0)
     over = intact & (strain >= lc["eps_c"])
+    load = mt.rule_load(fr, pairs, length0, cfg.fracture)
+    rule = {}
+    if load is not None and intact.any():
+        k = np.flatnonzero(intact)[int(np.argmax(load[intact]))]
+        rule = dict(bonds_at_or_above_eps_c_by_rule=int(np.sum(intact & (load >= lc["eps_c"]))),
+                    largest_load_ratio=float(load[k] / lc["eps_c"]),
+                    largest_load_rotation_ratio=float((load[k] - strain[k]) / lc["eps_c"]),
+                    largest_load_distance=float(front - 0.5 * (x0[pairs[k, 0], 0] + x0[pairs[k, 1], 0])))
     return dict(
         run=str(Path(run_dir)), time=float(fr["time"]), lattice=lc["lattice"], young=lc["young"],
         poisson=lc["poisson"], eps_c=lc["eps_c"], strength=lc["strength"], porosity=lc["porosity"],
@@ -113,6 +124,10 @@ def check(run_dir, bin_width: float = BIN, max_distance: float | None = None) ->
                                                      + x0[pairs[intact][np.argmax(strain[intact]), 1], 0]))
         if intact.any() else None,
         surface_horizontal_max=float(np.nanmax(mt.horizontal_principal_stress(sig[top]))) if len(top) else None,
+        bonds_at_or_above_eps_c_by_rule=rule.get("bonds_at_or_above_eps_c_by_rule"),
+        largest_load_ratio=rule.get("largest_load_ratio"),
+        largest_load_rotation_ratio=rule.get("largest_load_rotation_ratio"),
+        largest_load_distance=rule.get("largest_load_distance"),
     )
 
 
@@ -135,7 +150,9 @@ def plot(result: dict, path: Path, title: str | None = None) -> Path:
     ax.set_xlim(0, float(x.max() + 0.5 * result["bin_width"]) if len(x) else 1.0)
     extra = (f"; porosity {result['porosity']:g}: weak bonds lower the strength" if result["porosity"] else "")
     ax.set_title(title or f"settled state at t = {result['time']:g} s: peak {result['peak_ratio']:.2f} x strength at "
-                 f"{result['peak_distance']:.0f} m; {result['bonds_at_or_above_eps_c']} bonds >= eps_c{extra}",
+                 f"{result['peak_distance']:.0f} m; {result['bonds_at_or_above_eps_c']} bonds stretched to eps_c"
+                 + ("" if result.get("bonds_at_or_above_eps_c_by_rule") is None else
+                    f", {result['bonds_at_or_above_eps_c_by_rule']} at it by the rule") + extra,
                  fontsize=8)
     ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.06), ncol=2, frameon=False)
     fig.savefig(path, dpi=110)

@@ -23,8 +23,10 @@ A run folder ``DIR`` holds::
 * ``/series/time`` s, ``kinetic_energy`` J, ``broken_bonds`` (cumulative
   count), ``max_speed`` m/s, ``step``;
 * ``/frames/NNNNNN`` (time order) with attribute ``time`` and datasets
-  ``position`` (N,3) m, ``velocity`` (N,3) m/s, ``bond_strain`` (M) 1,
-  ``bond_broken`` (M) bool.
+  ``position`` (N,3) m, ``velocity`` (N,3) m/s, ``orientation`` (N,4) 1
+  (unit quaternions w, x, y, z, the rotation since bonding; frames written
+  before 2026-12-24 and a failed run's last-good frame have none),
+  ``bond_strain`` (M) 1, ``bond_broken`` (M) bool.
 
 Crash safety: while a run is going, frames are written as separate files
 ``frames/NNNNNN.h5`` and the static arrays as ``static.h5``, each created
@@ -49,7 +51,7 @@ import numpy as np
 UNITS = {
     "position0": "m", "radius": "m", "mass": "kg", "fixed": "1", "pairs": "1", "length0": "m",
     "broken_time": "s", "time": "s", "kinetic_energy": "J", "broken_bonds": "1", "max_speed": "m s^-1",
-    "step": "1", "position": "m", "velocity": "m s^-1", "bond_strain": "1", "bond_broken": "1",
+    "step": "1", "position": "m", "velocity": "m s^-1", "orientation": "1", "bond_strain": "1", "bond_broken": "1",
     "dissipated_viscous": "J", "weak": "1", "x": "m", "y": "m", "surface": "m", "base": "m", "bed": "m",
     "friction": "Pa s m^-1", "mask": "1",
 }
@@ -153,7 +155,7 @@ class RunWriter:
         _h5_atomic(self.dir / "static.h5", fill)
 
     def write_frame(self, index: int, time: float, arrays: dict, kind: str = "regular") -> None:
-        """Write frame ``index`` (datasets position, velocity, bond_strain, bond_broken)."""
+        """Write frame ``index`` (datasets position, velocity, orientation, bond_strain, bond_broken)."""
         def fill(f):
             f.attrs["time"] = float(time)
             f.attrs["kind"] = kind

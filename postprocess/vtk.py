@@ -4,7 +4,10 @@
 ``velocity`` (m/s), ``speed`` (m/s), ``displacement`` (m), ``radius`` (m),
 ``fixed`` (0/1) and ``broken_bonds`` (how many of the particle's bonds are
 broken at that frame); ``bonds_NNNNNN.vtp``: one line per bond with cell data
-``strain`` (1), ``broken`` (0/1) and ``weak`` (0/1). ``particles.pvd`` and
+``strain`` (1), ``broken`` (0/1), ``weak`` (0/1) and, where the frame holds the
+orientations and the run's ``fracture`` settings are given, ``load_ratio`` (1):
+the breakage rule's load over its threshold, (eps + w |theta_i - theta_j|) / eps_c
+(seed eq. S2; a bond breaks at 1). ``particles.pvd`` and
 ``bonds.pvd`` are the two time series, ``run.pvd`` both in one;
 ``open_in_paraview.py`` (``paraview --script=open_in_paraview.py``; or
 ``pvpython open_in_paraview.py shot.png`` for a picture of the last frame) opens them with sphere glyphs of the particles' true radius
@@ -20,8 +23,12 @@ import numpy as np
 from .runfolder import RunData
 
 
-def write_vtk(rd: RunData, out: Path) -> Path:
+def write_vtk(rd: RunData, out: Path, fracture=None) -> Path:
+    """The frames of ``rd`` as VTK files in ``out`` (see the module docstring); ``fracture``: the run's
+    configuration section of that name, for the bonds' ``load_ratio``."""
     import pyvista as pv
+
+    from .metrics import rule_load
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -49,6 +56,9 @@ def write_vtk(rd: RunData, out: Path) -> Path:
         b.cell_data["strain"] = fr["bond_strain"]
         b.cell_data["broken"] = fr["bond_broken"].astype(np.uint8)
         b.cell_data["weak"] = weak
+        load = None if fracture is None else rule_load(fr, pairs, rd.length0, fracture)
+        if load is not None:
+            b.cell_data["load_ratio"] = load / fracture.strain_threshold
         bf = f"bonds_{name}.vtp"
         b.save(out / bf)
         entries.append((fr["time"], pf, bf))

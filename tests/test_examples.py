@@ -49,7 +49,8 @@ def test_broken_per_particle_counts_both_ends():
 
 @pytest.mark.yade
 def test_vtk_has_the_paraview_fields(example_out):
-    """The tour's post folder: per-particle id, speed, fixed, broken-bond count; a ParaView script that compiles."""
+    """The tour's post folder: per-particle id, speed, fixed, broken-bond count, the bonds' load in the breakage
+    rule; a ParaView script that compiles."""
     import pyvista as pv
 
     _, out = example_out(ROOT / "examples" / "api_tour.py")
@@ -64,6 +65,12 @@ def test_vtk_has_the_paraview_fields(example_out):
     n_broken = int(bonds.cell_data["broken"].sum())
     assert n_broken > 0 and int(pts.point_data["broken_bonds"].sum()) == 2 * n_broken
     assert pts.point_data["fixed"].sum() > 0   # the block is held at its upstream end
+    # the bonds' load in the breakage rule over eps_c, from the frame's strains and orientations: the compiled
+    # law breaks every bond that reaches 1, so no intact bond of the last frame (fracture on) is above it (one
+    # step's growth allowed: 5 %); quaternions read in the wrong order (x, y, z, w) would turn the unturned
+    # state into half a turn, 0.05 x pi / 3e-4 = 520 x eps_c
+    ratio, broken = bonds.cell_data["load_ratio"], bonds.cell_data["broken"].astype(bool)
+    assert np.all(np.isfinite(ratio)) and ratio[~broken].max() <= 1.05, ratio[~broken].max()
     for pvd in ("run.pvd", "particles.pvd", "bonds.pvd"):
         assert (vtk / pvd).is_file()
     compile((vtk / "open_in_paraview.py").read_text(), "open_in_paraview.py", "exec")

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from conftest import hidem, sets
@@ -24,3 +25,14 @@ def test_prefracture_check_maps_the_settled_surface_stress(tmp_path):
     assert r["peak_ratio"] is not None and 0 <= r["peak_distance"] <= 200
     assert set(r["zones"]) == {"0.5", "0.7", "1"} and r["bonds_at_or_above_eps_c"] >= 0
     assert len(r["distance"]) == len(r["surface_sxx_max"])
+    # the frames hold the orientations (unit quaternions), so the check also counts by the breakage rule, whose
+    # load eps + 0.05 |dtheta| is never below the strain alone (the rotation term is >= 0)
+    from postprocess.runfolder import RunFolder
+
+    with RunFolder(run).data() as rd:
+        q = rd.frame(-1)["orientation"]
+    assert q.ndim == 2 and q.shape[1] == 4
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
+    assert r["bonds_at_or_above_eps_c_by_rule"] >= r["bonds_at_or_above_eps_c"]
+    assert r["largest_load_ratio"] >= r["largest_strain_ratio"] - 1e-12
+    assert r["largest_load_rotation_ratio"] >= 0.0 and 0 <= r["largest_load_distance"] <= 200

@@ -333,14 +333,14 @@ def test_before_fracture_section_compares_each_scenario_with_the_baseline(tmp_pa
     broke any bond, the share broken early; the peak's Welch and paired differences against the baseline; the map."""
     base = dict(members=[member(0.0, seed=k, pre=0.21 + d) for k, d in enumerate(SPREAD * 0.1)], planned=5,
                 scale=5.0, arm="seed's words", params={})
-    strong = dict(members=[member(0.01, seed=k, pre=1.2 + d) for k, d in enumerate(THREE)], planned=5, scale=5.0,
-                  arm="seed's words", params={})
+    strong = dict(members=[dict(member(0.01, seed=k, pre=1.2 + d), prefracture_over_rule=k + 1)
+                           for k, d in enumerate(THREE)], planned=5, scale=5.0, arm="seed's words", params={})
     text = "\n".join(ss.prefracture_section([("baseline", base), ("`strong`", strong)], tmp_path, "pre", "t"))
     e = stats.mean_interval([1.2 + d for d in THREE])
     assert (f"| `strong` | 5 | 3 of 5 | {e.mean:.2f} [{e.interval.lo:.2f}, {e.interval.hi:.2f}] | 150 [150, 150] | "
-            "20 [20, 20] | 0 [0, 0] | 0 | 3 of 3 | 100 (100-100) |") in text
+            "20 [20, 20] | 0 [0, 0] | 0 | 3 | 3 of 3 | 100 (100-100) |") in text   # by the rule: the largest of 1, 2, 3
     assert ss.fmt_range([97.1, 100.0, 100.0]) == "99 (97-100)" and ss.fmt_range([80.0]) == "80 (1 member)"
-    assert "| baseline | 5 | 5 of 5 |" in text and "| 0 of 5 | - |" in text
+    assert "| baseline | 5 | 5 of 5 |" in text and "| 0 | - | 0 of 5 | - |" in text   # no orientations: no rule count
     w = stats.welch_interval([0.21 + d for d in SPREAD * 0.1], [1.2 + d for d in THREE])
     # the strong point's 3 members share seeds 0-2 with the baseline's first 3: 3 pairs, 2 dof
     pw = stats.paired_interval([0.21 + d for d in SPREAD[:3] * 0.1], [1.2 + d for d in THREE])

@@ -229,6 +229,7 @@ def describe(run_dir: Path) -> dict | None:
         prefracture_peak=None if pre is None else pre["peak_ratio"],
         prefracture_peak_at=None if pre is None else pre["peak_distance"],
         prefracture_over=None if pre is None else pre["bonds_at_or_above_eps_c"],
+        prefracture_over_rule=None if pre is None else pre.get("bonds_at_or_above_eps_c_by_rule"),
         prefracture_half_m=None if pre is None else pre["zones"]["0.5"]["extent_m"],
         prefracture_full_m=None if pre is None else pre["zones"]["1"]["extent_m"],
         prefracture_profile=None if pre is None else (
@@ -767,10 +768,11 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
 
 PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface stress / strength, mean [95 %] | "
             "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
-            "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain alone, "
-            "without the rule's rotation term), largest member | runs "
+            "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain alone), "
+            "largest member | bonds at eps_c by the breakage rule (eps + w abs(dtheta); frames with orientations), "
+            "largest member | runs "
             f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
-            "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|"]
+            "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
 
 
 def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, title: str) -> list[str]:
@@ -782,10 +784,12 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
     L = [*PRE_HEAD]
     for lab, p in rows:
         over = member_values(p, "prefracture_over")
+        over_rule = member_values(p, "prefracture_over_rule")
         broke = member_values(p, "broken_percent")
         L.append(f"| {lab} | {p['scale']:g} | {members_text(p)} | {fmt_e(ensemble(p, 'prefracture_peak'), 2)} | "
                  f"{fmt_e(ensemble(p, 'prefracture_peak_at'), 0)} | {fmt_e(ensemble(p, 'prefracture_half_m'), 0)} | "
                  f"{fmt_e(ensemble(p, 'prefracture_full_m'), 0)} | {max(over) if over else '-'} | "
+                 f"{max(over_rule) if over_rule else '-'} | "
                  f"{sum(v > 0 for v in broke)} of {len(broke)} | {fmt_range(member_values(p, 'early_share'), 0)} |")
     L.append("")
     if rows and rows[0][1]["members"]:

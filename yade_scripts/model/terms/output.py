@@ -8,8 +8,9 @@ PyRunner ``output``, which plans its own next call from the simulated time
   largest speed) at least every ``run.series_interval`` s (default
   ``run.output_interval`` / 10);
 * a **frame** at the nominal times k x ``run.output_interval`` (the first step
-  within half a step of it): positions, velocities, bond strains and broken
-  flags. Before it the term emits ``before_frame``: the breakage term
+  within half a step of it): positions, velocities, orientations (unit
+  quaternions w, x, y, z: the rotation since bonding, which the breakage
+  rule's 0.05 |theta_i - theta_j| reads), bond strains and broken flags. Before it the term emits ``before_frame``: the breakage term
   reconciles its ledger with YADE's bonds and the health term checks the
   state. With ``output.frames = false`` only the first and the last frame are
   written.
@@ -109,8 +110,8 @@ class Output(Term):
     def arrays(self) -> dict:
         sim = self.sim
         s = sim.state.get()
-        return dict(position=s.pos.copy(), velocity=s.vel.copy(), bond_strain=sim.bond_strain(),
-                    bond_broken=sim.bonds.broken.copy())
+        return dict(position=s.pos.copy(), velocity=s.vel.copy(), orientation=s.ori.copy(),
+                    bond_strain=sim.bond_strain(), bond_broken=sim.bonds.broken.copy())
 
     def write(self, arrays: dict, t: float, kind: str = "regular") -> None:
         sink = self.sim.sink
