@@ -286,7 +286,9 @@ def test_member_archive_leaves_out_runs_an_older_model_revision_may_have_compute
     assert [m["broken_bonds"] for m in data["front_depth=10"]["members"]] == [0]
     assert data["front_depth=20"]["members"] == [] and data["front_depth=20"]["stale_revision"] == 1
     text = "\n".join(ss.provenance_lines({"ens_baseline_notch": data}))
-    assert "2 archived or present runs were left out: an older model revision" in text
+    assert ("2 archived or present runs were left out because the model's stepping has changed for them (they "
+            "run again): 1 computed at model revision 1, before revision 2 (the pause at the phase switch raced "
+            "the switch step's bond breaks); 1 computed at model revision 3, newer than this code's 2.") in text
     assert "1 members ran at an older model revision" in text and "runs that broke no bond" in text
     ok, why = revision.still_valid(3, {"broken_bonds": 0})
     assert not ok and "newer" in why

@@ -114,14 +114,15 @@ def to_record(s: dict, cfg, git: dict | None = None, *, model_revision: int) -> 
     return out
 
 
-def record_stands(rec: dict, cfg) -> tuple[bool, str]:
+def record_stands(rec: dict, cfg) -> tuple[bool, str, str]:
     """Whether a member's record stands for a point of configuration ``cfg`` with this code: the same
     configuration (sha256) and a model revision whose later fixes cannot have changed it
-    (:func:`yade_scripts.model.revision.still_valid`); else why not."""
+    (:func:`yade_scripts.model.revision.still_valid`); else why not: (False, "configuration" or "revision",
+    the reason in words)."""
     if rec.get("config_sha256") != config_digest(cfg):
-        return False, "configuration"
+        return False, "configuration", "its point's configuration has changed since it ran"
     ok, why = revision.still_valid(rec.get("model_revision", 1), rec)
-    return ok, ("" if ok else "revision")
+    return (True, "", "") if ok else (False, "revision", why)
 
 
 def from_record(r: dict) -> dict:
@@ -186,8 +187,8 @@ def point_configs(name: str) -> list:
 # --------------------------------------------------------------------------
 
 def describe(run_dir: Path) -> dict | None:
-    """The numbers of one completed run (summary, front-relative counts, the pre-fracture check), or None
-    when it is not completed. Post-processes the run (no VTK) when it has no summary yet."""
+    """The numbers of one completed run (summary, front-relative counts, the pre-fracture check; ``folder``:
+    its postprocess.runfolder.RunFolder, read once), or None when it is not completed. Post-processes the run (no VTK) when it has no summary yet."""
     from postprocess import metrics as mt
     from postprocess import prefracture
     from postprocess.post import post_run
@@ -217,7 +218,7 @@ def describe(run_dir: Path) -> dict | None:
     held = x0[:, 0] < x0[:, 0].min() + cfg.boundary.fix_upstream   # the held band (glacier_setup.packing)
     free = broken & ~wall
     s.update(
-        dir=folder.path, id=folder.path.name, seed=cfg.run.seed, scale=cfg.hidem_scale, width=width,
+        dir=folder.path, folder=folder, id=folder.path.name, seed=cfg.run.seed, scale=cfg.hidem_scale, width=width,
         n_rows=cfg.scene.width_rows, front_share=mt.share_broken_near_front(x0, pairs, broken, front, FRONT),
         front_per_100m=100.0 * int(np.sum(broken & (dist <= FRONT))) / width,
         far_per_100m=100.0 * int(np.sum(free & (dist > FAR))) / width,
@@ -268,28 +269,29 @@ def collect(runs: Path, archive: dict | None = None) -> dict:
                 pid = cplan.point_id(rid)
                 if pid not in points:
                     points[pid] = dict(members=[], planned=0, scale=cfg.hidem_scale, arm=cplan.arm_of(cfg),
-                                       params=p["params"], cfg=cfg, stale=0, stale_revision=0)
+                                       params=p["params"], cfg=cfg, stale=0, stale_revision=0,
+                                       stale_reasons=[])
                 points[pid]["planned"] += 1
                 key = f"{name}/{rid}"
                 d = runs / name / rid
                 got = describe(d) if (d / "manifest.json").is_file() else None
-                why = ""
+                why = reason = ""
                 if got is not None:
-                    from postprocess.runfolder import RunFolder
-
-                    folder = RunFolder(d)
+                    folder = got.pop("folder")
                     got["record"] = to_record(got, folder.config, folder.manifest.get("git"),
                                               model_revision=revision.of_manifest(folder.manifest))
-                    ok, why = record_stands(got["record"], cfg)   # another configuration, or an older model
+                    ok, why, reason = record_stands(got["record"], cfg)   # another configuration, or an older model
                     if not ok:
                         got = None
                 if got is None:
                     rec = archive.get(key)
-                    ok, why_archived = record_stands(rec, cfg) if rec is not None else (False, "")
+                    ok, why_archived, reason_archived = record_stands(rec, cfg) if rec is not None else (False, "", "")
                     if not ok:
-                        why = why or why_archived
+                        why, reason = (why, reason) if why else (why_archived, reason_archived)
                         if why:
                             points[pid]["stale_revision" if why == "revision" else "stale"] += 1
+                            if why == "revision":
+                                points[pid]["stale_reasons"].append(reason)
                         continue
                     got = from_record(rec)
                     got["record"] = rec
@@ -1134,9 +1136,11 @@ def provenance_lines(data: dict) -> list[str]:
         out[0] += (f" {stale} archived or present runs were left out: their point's configuration has changed "
                    "since they ran (they run again).")
     if stale_rev:
-        what = "; ".join(f"revision {r}: {w}" for r, (w, _, _) in revision.UNAFFECTED.items())
-        out[0] += (f" {stale_rev} archived or present runs were left out: an older model revision stepped them and "
-                   f"a later fix can have changed them ({what}; they run again).")
+        from collections import Counter
+
+        reasons = Counter(r for pts in data.values() for p in pts.values() for r in p.get("stale_reasons", []))
+        out[0] += (f" {stale_rev} archived or present runs were left out because the model's stepping has changed "
+                   "for them (they run again): " + "; ".join(f"{n} {why}" for why, n in sorted(reasons.items())) + ".")
     if carried:
         leaves = "; ".join(f"revision {r} leaves {lv}" for r, (_, lv, _) in revision.UNAFFECTED.items())
         out[0] += (f" {carried} members ran at an older model revision that the later fixes cannot have changed "

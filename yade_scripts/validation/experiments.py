@@ -1035,7 +1035,7 @@ def engine_pause(config_path: str = "configs/bench_block.toml", overrides=(), at
     sim.state.invalidate()
     return dict(asked=seen["asked"], iter=returned_iter, slow_done_at_return=done_at_return,
                 iter_later=sim.iter, moved_after_return=float(np.abs(sim.state.get().pos - pos0).max()),
-                stop_at_iter_after=int(O.stopAtIter), running=bool(O.running))
+                running=bool(O.running))
 
 
 #: the Python engines' settings that make them act every step, as the compiled engines do
