@@ -74,7 +74,9 @@ def summarize(run, threshold: float = 0.01, window: float = 1.0) -> dict:
         size_convention=str(a.get("size_convention", "diameter")),
         hidem_scale=float(a.get("hidem_scale", float(a["particle_diameter"]) / 2 ** (1 / 6))),
         kinetic_energy_end=float(s["kinetic_energy"][-1]),
-        kinetic_energy_drop_by_fracture=mt.kinetic_energy_drop(
+        # the settling ratio: the peak kinetic energy up to the switch to fracture over that at the switch (seed
+        # section 2.1: "reduced by more than an order of magnitude"); fast settling drives it to 1e16 and more
+        settling_kinetic_energy_ratio=mt.kinetic_energy_drop(
             s["time"], s["kinetic_energy"], float(m.get("fracture_start_time", t_frac) or t_frac)),
         crevasse_threshold=threshold, crevasse_bonds=int(len(crev)),
         max_crevasse_strain=float(strain[crev].max()) if len(crev) else 0.0,

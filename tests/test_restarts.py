@@ -72,7 +72,7 @@ def test_health_summary_and_one_settling_ratio(tmp_path):
     for h in (m["health"], s["health"]):
         assert {"broken_first_second_percent", "below_bed", "isolated"} <= set(h)
     assert s["health"]["broken_first_second"] == m["health"]["broken_first_second"] > 0  # the overhang breaks
-    assert s["kinetic_energy_drop_by_fracture"] == pytest.approx(m["kinetic_energy_drop_at_fracture"], rel=1e-9)
+    assert s["settling_kinetic_energy_ratio"] == pytest.approx(m["kinetic_energy_drop_at_fracture"], rel=1e-9)
 
 
 # ---------------------------------------------------------------- restarts

@@ -295,7 +295,7 @@ def _status(run_dir: Path) -> str:
 # the sweep
 # --------------------------------------------------------------------------
 
-METRICS = ("broken_percent", "broken_bonds", "kinetic_energy_drop_by_fracture", "max_crevasse_strain",
+METRICS = ("broken_percent", "broken_bonds", "settling_kinetic_energy_ratio", "max_crevasse_strain",
            "crevasse_bonds", "furthest_upstream_crevasse_from_front", "surface_speed_median_m_per_day",
            "n_particles", "n_bonds", "dt", "wall_time_s", "n_steps")
 

@@ -255,11 +255,13 @@ def write_doc(doc: Path, data: dict, doc_dir: Path) -> None:
         pts = []
         for r in sorted(ps["rows"], key=lambda r: -float(r["particles.diameter"])):
             s = ps["summaries"][r["run_id"]]
+            if "settling_kinetic_energy_ratio" not in s:   # summaries written before 2026-12-24 name it so
+                s = dict(s, settling_kinetic_energy_ratio=s["kinetic_energy_drop_by_fracture"])
             c = _cost(s)
             costs.append(c)
             pts.append((float(r["particles.diameter"]), s["broken_percent"]))
             L.append(f"| {float(r['particles.diameter']):g} | {s['n_particles']} | {s['n_bonds']} | {s['dt']:.3g} | "
-                     f"{s['broken_percent']:.3f} | {_fmt_g(s['kinetic_energy_drop_by_fracture'])} x | "
+                     f"{s['broken_percent']:.3f} | {_fmt_g(s['settling_kinetic_energy_ratio'])} x | "
                      f"{s['crevasse_bonds']} | {_fmt(s['furthest_upstream_crevasse_from_front'], 0)} | "
                      f"{s['wall_time_s']:.0f} | {c:.2f} |")
         L += ["", f"![energy]({rel}/particle_size_energy_compare.png)", "",
