@@ -628,10 +628,19 @@ def plot_trend(series: list[tuple[str, list[dict], object]], key: str, path: Pat
         if not xs:
             continue
         ax.errorbar(xs, ms, yerr=[lo, hi], fmt="o", color=f"C{k}", capsize=3, label=f"{name} (mean, 95 %)")
+        below = [x for x, m, d in zip(xs, ms, lo) if m - d <= 0]   # intervals that reach 0: no end on a log axis
+        if below:
+            ax.plot(below, [min(ms) / 3.0] * len(below), "v", color=f"C{k}", ms=5,
+                    label=f"{name}: interval reaches below 0")
         if fit is not None:
-            xx = np.linspace(min(min(xs), 1.75), max(max(xs), 6.0), 50)
             iv = fit.interval
-            ax.plot(xx, fit(xx), "-", color=f"C{k}", lw=1, label=f"  Scale^{iv.text(2)}")
+            fx = [float(v) for v in fit.x]   # the sizes the fit used (two or more members each)
+            inside = np.geomspace(min(fx), max(fx), 30)
+            ax.plot(inside, fit(inside), "-", color=f"C{k}", lw=1, label=f"{name} fit: Scale^{iv.text(2)}")
+            for a, b in ((min(min(fx), 1.75), min(fx)), (max(fx), max(max(fx), 6.0))):   # beyond the fitted sizes
+                if b > a:
+                    out = np.geomspace(a, b, 20)
+                    ax.plot(out, fit(out), ":", color=f"C{k}", lw=1)
     sx = np.array(sorted(SEED_BROKEN))
     if key == "broken_percent":
         ax.plot(sx, [SEED_BROKEN[v] for v in sx], "k--", marker="s", label="seed (Fig. S2): 0.7 % at 4 m, 2.3 % at 1.75 m")
@@ -640,8 +649,12 @@ def plot_trend(series: list[tuple[str, list[dict], object]], key: str, path: Pat
     ax.set_xticks([1.75, 2.5, 3, 4, 5, 6])
     ax.set_xticklabels(["1.75", "2.5", "3", "4", "5", "6"])
     ax.minorticks_off()
+    lo_y, hi_y = ax.get_ylim()
+    ticks = [t for t in (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100) if lo_y <= t <= hi_y]
+    ax.set_yticks(ticks)
+    ax.set_yticklabels([f"{t:g}" for t in ticks])
     ax.set_xlabel("HiDEM Scale (m)")
-    ax.set_ylabel(MEASURES[key])
+    ax.set_ylabel(MEASURES[key] + "\n(fits dotted beyond the sizes they fit)", fontsize=9)
     ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
     fig.savefig(path, dpi=110)
     plt.close(fig)
