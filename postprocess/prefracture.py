@@ -106,11 +106,12 @@ def check(run_dir, bin_width: float = BIN, max_distance: float | None = None) ->
     load = mt.rule_load(fr, pairs, length0, cfg.fracture)
     rule = {}
     if load is not None and intact.any():
-        k = np.flatnonzero(intact)[int(np.argmax(load[intact]))]
+        top_bond = np.flatnonzero(intact)[int(np.argmax(load[intact]))]
+        end_a, end_b = pairs[top_bond]
         rule = dict(bonds_at_or_above_eps_c_by_rule=int(np.sum(intact & (load >= lc["eps_c"]))),
-                    largest_load_ratio=float(load[k] / lc["eps_c"]),
-                    largest_load_rotation_ratio=float((load[k] - strain[k]) / lc["eps_c"]),
-                    largest_load_distance=float(front - 0.5 * (x0[pairs[k, 0], 0] + x0[pairs[k, 1], 0])))
+                    largest_load_ratio=float(load[top_bond] / lc["eps_c"]),
+                    largest_load_rotation_ratio=float((load[top_bond] - strain[top_bond]) / lc["eps_c"]),
+                    largest_load_distance=float(front - 0.5 * (x0[end_a, 0] + x0[end_b, 0])))
     return dict(
         run=str(Path(run_dir)), time=float(fr["time"]), lattice=lc["lattice"], young=lc["young"],
         poisson=lc["poisson"], eps_c=lc["eps_c"], strength=lc["strength"], porosity=lc["porosity"],

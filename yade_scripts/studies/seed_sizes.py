@@ -188,7 +188,8 @@ def point_configs(name: str) -> list:
 
 def describe(run_dir: Path) -> dict | None:
     """The numbers of one completed run (summary, front-relative counts, the pre-fracture check; ``folder``:
-    its postprocess.runfolder.RunFolder, read once), or None when it is not completed. Post-processes the run (no VTK) when it has no summary yet."""
+    its postprocess.runfolder.RunFolder, read once), or None when it is not completed. Post-processes the run
+    (no VTK) when it has no summary yet."""
     from postprocess import metrics as mt
     from postprocess import prefracture
     from postprocess.post import post_run
@@ -783,8 +784,8 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
 
 PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface stress / strength, mean [95 %] | "
             "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
-            "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain alone), "
-            "largest member | bonds at eps_c by the breakage rule (eps + w abs(dtheta); frames with orientations), "
+            "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain "
+            "alone), largest member | bonds at eps_c by the breakage rule (eps + w abs(dtheta); frames with orientations), "
             "largest member | runs "
             f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
             "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -938,6 +939,13 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     costed = cplan.plan() if costed is None else costed
     layout = strip_layout() if layout is None else layout
     cost_of = {pc.part.key: pc for pc in costed}
+
+    def missing(k: int) -> list[str]:
+        """Part k's "missing" / "incomplete" line (and a blank line), or nothing when it is complete."""
+        part = cplan.PARTS[k]
+        pts = [data.get(s, {}) for s in part.sweeps]
+        line = missing_line(part, pts, cost_of.get(part.key), part_cost_ratio(pts, data))
+        return [line, ""] if line else []
     for pc in costed:   # each point's estimated cost, for the measured-against-estimate words
         for pt in pc.points:
             if pt.point in data.get(pt.sweep, {}):
@@ -961,9 +969,9 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
          "their standard errors (the interval is the wider of the ensembles' own, Satterthwaite degrees of "
          "freedom, and the residual one, k - 2 degrees of freedom); differences are Welch intervals and, where "
          "the two points' members share their seeds (the same run.seed: the same lattice shift and weak-bond "
-         "pattern), also the paired Student interval of the differences; how often a run breaks any bond is compared by Fisher's exact odds-ratio interval and, where every run of both "
-         "sides broke bonds, the broken share also as the ratio of the geometric means (Welch on the logs); every "
-         "verdict below is read from an interval. The previous block, one run per point on a 30 m strip with "
+         "pattern), also the paired Student interval of the differences; how often a run breaks any bond is "
+         "compared by Fisher's exact odds-ratio interval and, where every run of both sides broke bonds, the "
+         "broken share also as the ratio of the geometric means (Welch on the logs); every verdict below is read from an interval. The previous block, one run per point on a 30 m strip with "
          "the notch, is in git history (commit 0cc67fa).", ""]
     # ------------------------------------------------------------ compute plan
     L += ["### Compute plan", "",
@@ -986,10 +994,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "porosity 0) and with HiDEM v2.1.1's model (`model.preset = \"hidem_v2\"`). *Wall zone*: the held "
           f"upstream band and the {WALL:.0f} m of free ice downstream of it (320-400 m from the front); the fixed "
           "strip's upstream boundary should break none there at every size.", ""]
-    pp = [data.get(s, {}) for s in cplan.PARTS[0].sweeps]
-    miss = missing_line(cplan.PARTS[0], pp, cost_of.get("1"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(0)
     part1 = ("ens_sizes_seed", "ens_sizes_hidem", "ens_sizes_fine")
     lines, fits = size_section(data, part1, doc_dir, "seed_size")
     L += lines
@@ -998,10 +1003,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           + ", ".join(f"{0.05 / (s * 2 ** (1 / 6)):.4f} rad^-1 at Scale {s:g} m" for s in (6.0, 5.0, 4.0, 3.5, 1.75))
           + ". The control keeps HiDEM's model and holds the weight at its Scale 4 m value (0.0111 rad^-1) at every "
           "size: the difference of the two exponents is the part of HiDEM's size trend that its 1/L weight makes.", ""]
-    pp = [data.get("ens_sizes_hidem_weight4", {})]
-    miss = missing_line(cplan.PARTS[1], pp, cost_of.get("1b"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(1)
     lines, fits_w = size_section(data, ("ens_sizes_hidem_weight4",), doc_dir, "seed_weight")
     L += lines
     f_h = fits.get("HiDEM v2.1.1 (preset)")
@@ -1025,10 +1027,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "and 30 m. *Before fracture*: the largest along-flow stress at the ice surface over the lattice's "
           "tensile strength (`python -m postprocess.prefracture`, the settled frame).", ""]
     L += baseline_check_lines(doc_dir)
-    pp = [data.get("ens_baseline_notch", {})]
-    miss = missing_line(cplan.PARTS[2], pp, cost_of.get("2"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(2)
     notch = data.get("ens_baseline_notch", {})
     L += notch_section(notch, doc_dir)
     # ------------------------------------------------------------ part 2b: undercuts
@@ -1036,10 +1035,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           "A front-wide undercut at the bed (wedge 40 m deep, 60 m high), a strong one (80 m x 120 m), and a plume "
           "(30 m wide, 80 m x 120 m) centred on the side y = 0, against the baseline (the notch series' depth 0), "
           "Scale 5 m.", ""]
-    pp = [data.get("ens_baseline_undercuts", {})]
-    miss = missing_line(cplan.PARTS[3], pp, cost_of.get("2b"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(3)
     base0 = next((p for p in notch.values() if p["params"].get("undercut.front_depth", 0.0) == 0.0), None)
     under = data.get("ens_baseline_undercuts", {})
     L += ["*Before fracture and at the switch*: each member's settled state, as in part 2, against the baseline, "
@@ -1060,17 +1056,11 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += ["### Part 3: the finer sizes", "",
           "HiDEM Scale 3 and 2.5 m on the fixed strip, both arms; their points join part 1's table and fits above "
           "once they exist.", ""]
-    pp = [data.get("ens_sizes_fine", {})]
-    miss = missing_line(cplan.PARTS[4], pp, cost_of.get("3"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(4)
     L += ["### Part 3b: the smoothed surface", "",
           "The baseline with the 30 m notch, grooved against median-filtered 51 x 51 (the seed's Fig. S4), at "
           "Scale 2.5 m.", ""]
-    pp = [data.get("ens_smoothed", {})]
-    miss = missing_line(cplan.PARTS[5], pp, cost_of.get("3b"), part_cost_ratio(pp, data))
-    if miss:
-        L += [miss, ""]
+    L += missing(5)
     sm = data.get("ens_smoothed", {})
     ctrl = next((p for p in sm.values() if p["params"].get("smoothing.surface_kernel", 0) == 0), None)
     L += scenario_section({k: v for k, v in sm.items() if v is not ctrl}, ctrl,

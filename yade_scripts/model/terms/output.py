@@ -10,8 +10,9 @@ PyRunner ``output``, which plans its own next call from the simulated time
 * a **frame** at the nominal times k x ``run.output_interval`` (the first step
   within half a step of it): positions, velocities, orientations (unit
   quaternions w, x, y, z: the rotation since bonding, which the breakage
-  rule's 0.05 |theta_i - theta_j| reads), bond strains and broken flags. Before it the term emits ``before_frame``: the breakage term
-  reconciles its ledger with YADE's bonds and the health term checks the
+  rule's 0.05 |theta_i - theta_j| reads), bond strains and broken flags.
+  Before it the term emits ``before_frame``: the breakage term reconciles
+  its ledger with YADE's bonds and the health term checks the
   state. With ``output.frames = false`` only the first and the last frame are
   written.
 
