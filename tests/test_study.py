@@ -410,3 +410,18 @@ def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
     assert none.endswith(f"none at any size; a run that breaks any there is rarer than "
                          f"{100 * (1 - 0.025 ** 0.2):.0f} % (95 %, Clopper-Pearson).")
     assert ss.boundary_lines("a", [dict(members=[], planned=5, scale=6.0)]) == []
+
+
+def test_far_field_breaks_name_how_many_are_weak_bonds():
+    """HiDEM's porosity makes 10 % of the bonds weak (0.1 Pa): 11 far-field breaks in one of two runs, all weak;
+    an arm without far-field breaks, or with a member archived before the split, gets no line."""
+    def pt(far, weak):
+        return dict(members=[dict(member(0.5, seed=k), far_broken=f, far_weak_broken=w)
+                             for k, (f, w) in enumerate(zip(far, weak))], planned=5, scale=5.0, arm="a", params={})
+
+    assert ss.far_weak_lines("HiDEM", [pt([11, 0], [11, 0])]) == [
+        "* HiDEM, the breaks more than 100 m from the front (wall zone excluded): 11 bonds in 1 of 2 runs, 11 of "
+        "them weak bonds (bonds.porosity: they carry next to no load, so they break where the lattice around them "
+        "stretches, not by fracture of loaded ice)."]
+    assert ss.far_weak_lines("a", [pt([0, 0], [0, 0])]) == []
+    assert ss.far_weak_lines("a", [dict(members=[member(0.5)], planned=5, scale=5.0, arm="a", params={})]) == []

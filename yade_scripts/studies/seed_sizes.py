@@ -208,6 +208,7 @@ def describe(run_dir: Path) -> dict | None:
         front = float(rd.attrs.get("front_x", np.nan))
         broken_time = np.asarray(rd.broken_time, float)
         switch = float(rd.attrs.get("fracture_after_time", cfg.fracture.after_time))
+        weak = np.asarray(rd.weak, bool)
     try:
         pre = prefracture.check(folder.path)
     except ValueError:
@@ -223,6 +224,7 @@ def describe(run_dir: Path) -> dict | None:
         n_rows=cfg.scene.width_rows, front_share=mt.share_broken_near_front(x0, pairs, broken, front, FRONT),
         front_per_100m=100.0 * int(np.sum(broken & (dist <= FRONT))) / width,
         far_per_100m=100.0 * int(np.sum(free & (dist > FAR))) / width,
+        far_broken=int(np.sum(free & (dist > FAR))), far_weak_broken=int(np.sum(free & (dist > FAR) & weak)),
         wall_per_100m=100.0 * int(np.sum(broken & wall)) / width,
         wall_broken=int(np.sum(broken & wall)),
         wall_held_broken=int(np.sum(broken & held[pairs[:, 0]] & held[pairs[:, 1]])),
@@ -706,7 +708,8 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
     rows = [point_row(pid, p) for a in arms.values() for _, pid, p in sorted(a, key=lambda t: -t[2]["scale"])]
     L += [*POINT_HEAD, *rows, ""]
     bl = [ln for arm, a in arms.items()
-          for ln in boundary_lines(arm, [p for _, _, p in sorted(a, key=lambda t: -t[2]["scale"])])]
+          for pts in [[p for _, _, p in sorted(a, key=lambda t: -t[2]["scale"])]]
+          for ln in boundary_lines(arm, pts) + far_weak_lines(arm, pts)]
     L += bl + [""] if bl else []
     fits: dict = {}
     for key, words in MEASURES.items():
@@ -756,6 +759,22 @@ def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
                  f"free to rotate) and {sum(n_b) - sum(n_h)} lie downstream of it")
     return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}; "
             "the boundary is not clear of breaks at every size."]
+
+
+def far_weak_lines(arm: str, pts: list[dict]) -> list[str]:
+    """How many of one arm's breaks more than :data:`FAR` m from the front (wall zone excluded) are weak bonds
+    (``bonds.porosity``: beam modulus ``bonds.weak_young``, 0.1 Pa, so they carry next to no load and break
+    where the lattice around them stretches to eps_c, not by fracture of loaded ice); nothing when no run of the
+    arm broke any there, or when a member lacks the split (archived before it was recorded)."""
+    ms = [m for p in pts for m in p["members"]]
+    far = [m.get("far_broken") for m in ms]
+    weak = [m.get("far_weak_broken") for m in ms]
+    if not ms or any(v is None for v in far + weak) or sum(far) == 0:
+        return []
+    k = sum(v > 0 for v in far)
+    return [f"* {arm}, the breaks more than {FAR:.0f} m from the front (wall zone excluded): {sum(far)} bonds in {k} "
+            f"of {len(ms)} runs, {sum(weak)} of them weak bonds (bonds.porosity: they carry next to no load, so "
+            "they break where the lattice around them stretches, not by fracture of loaded ice)."]
 
 
 def notch_section(points: dict, doc_dir: Path) -> list[str]:
