@@ -219,15 +219,17 @@ def describe(run_dir: Path) -> dict | None:
     wall = xm - x0[:, 0].min() <= cfg.boundary.fix_upstream + WALL
     held = x0[:, 0] < x0[:, 0].min() + cfg.boundary.fix_upstream   # the held band (glacier_setup.packing)
     free = broken & ~wall
+    far = free & (dist > FAR)
+    in_wall = broken & wall
     s.update(
         dir=folder.path, folder=folder, id=folder.path.name, seed=cfg.run.seed, scale=cfg.hidem_scale, width=width,
         n_rows=cfg.scene.width_rows, front_share=mt.share_broken_near_front(x0, pairs, broken, front, FRONT),
         front_per_100m=100.0 * int(np.sum(broken & (dist <= FRONT))) / width,
-        far_per_100m=100.0 * int(np.sum(free & (dist > FAR))) / width,
-        far_broken=int(np.sum(free & (dist > FAR))), far_weak_broken=int(np.sum(free & (dist > FAR) & weak)),
-        wall_per_100m=100.0 * int(np.sum(broken & wall)) / width,
-        wall_broken=int(np.sum(broken & wall)),
-        wall_held_broken=int(np.sum(broken & held[pairs[:, 0]] & held[pairs[:, 1]])),
+        far_per_100m=100.0 * int(far.sum()) / width,
+        far_broken=int(far.sum()), far_weak_broken=int(np.sum(far & weak)),
+        wall_per_100m=100.0 * int(in_wall.sum()) / width,
+        wall_broken=int(in_wall.sum()),
+        wall_held_broken=int(np.sum(in_wall & held[pairs[:, 0]] & held[pairs[:, 1]])),
         bands={b: 100.0 * int(np.sum(free & (dist >= b[0]) & (dist < b[1]))) / width for b in BANDS},
         furthest_broken=float(dist[free].max()) if free.any() else None,
         prefracture_peak=None if pre is None else pre["peak_ratio"],
@@ -426,12 +428,15 @@ def paired_words(a: list, b: list, welch=None) -> str | None:
             f"({iv.dof:.0f} dof)")
 
 
-def welch_with_paired(base: dict, point: dict, key: str, what: str) -> str:
+def welch_with_paired(base: dict, point: dict, key: str, what: str) -> str | None:
     """``point`` against ``base`` in one measure: the Welch sentence (:func:`difference_words`), with the paired
-    clause (:func:`paired_words`) where members of the two pair by seed and pairing narrows the interval."""
+    clause (:func:`paired_words`) where members of the two pair by seed and pairing narrows the interval; None
+    when either side has no member with the measure."""
     from postprocess import stats
 
     a, b = member_values(base, key), member_values(point, key)
+    if not (a and b):
+        return None
     w = stats.welch_interval(a, b)
     line = difference_words(w, what, members=(a, b))
     pw = paired_words(*paired_values(base, point, key), welch=w)
@@ -705,17 +710,16 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
     for name in sweeps:
         for pid, p in data.get(name, {}).items():
             arms.setdefault(p["arm"], []).append((name, pid, p))
-    rows = [point_row(pid, p) for a in arms.values() for _, pid, p in sorted(a, key=lambda t: -t[2]["scale"])]
-    L += [*POINT_HEAD, *rows, ""]
-    bl = [ln for arm, a in arms.items()
-          for pts in [[p for _, _, p in sorted(a, key=lambda t: -t[2]["scale"])]]
+    arms = {arm: sorted(a, key=lambda t: -t[2]["scale"]) for arm, a in arms.items()}   # largest Scale first
+    L += [*POINT_HEAD, *(point_row(pid, p) for a in arms.values() for _, pid, p in a), ""]
+    bl = [ln for arm, a in arms.items() for pts in [[p for _, _, p in a]]
           for ln in boundary_lines(arm, pts) + far_weak_lines(arm, pts)]
     L += bl + [""] if bl else []
     fits: dict = {}
     for key, words in MEASURES.items():
         series = []
         for arm, pts in arms.items():
-            pts_only = sorted((p for _, _, p in pts), key=lambda p: -p["scale"])
+            pts_only = [p for _, _, p in pts]
             f = size_fit(pts_only, key)
             series.append((arm, pts_only, f))
             if key == "broken_percent":
@@ -804,8 +808,8 @@ def notch_section(points: dict, doc_dir: Path) -> list[str]:
 PRE_HEAD = ["| point | Scale (m) | members (done of planned) | largest surface stress / strength, mean [95 %] | "
             "at (m from the front), mean [95 %] | surface at >= 0.5 x strength (m along the flow), mean [95 %] | "
             "surface at >= 1 x strength (m), mean [95 %] | bonds stretched to eps_c before fracture (the strain "
-            "alone), largest member | bonds at eps_c by the breakage rule (eps + w abs(dtheta); frames with orientations), "
-            "largest member | runs "
+            "alone), largest member | bonds at eps_c by the breakage rule (eps + w abs(dtheta); frames with "
+            "orientations), largest member | runs "
             f"that broke any bond | broken within {EARLY:g} s of the switch (% of the broken, wall zone excluded), "
             "mean (members' range) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
 
@@ -830,9 +834,10 @@ def prefracture_section(rows: list[tuple[str, dict]], doc_dir: Path, stem: str, 
     if rows and rows[0][1]["members"]:
         ref_lab, ref = rows[0]
         for lab, p in rows[1:]:
-            if member_values(ref, "prefracture_peak") and member_values(p, "prefracture_peak"):
-                L.append("* " + welch_with_paired(ref, p, "prefracture_peak", f"{lab} against {ref_lab}, largest "
-                                                  "surface stress before fracture / strength") + ".")
+            line = welch_with_paired(ref, p, "prefracture_peak", f"{lab} against {ref_lab}, largest surface stress "
+                                     "before fracture / strength")
+            if line:
+                L.append(f"* {line}.")
         L.append("")
     if any(m.get("prefracture_profile") is not None for _, p in rows for m in p["members"]):
         plot_prefracture(rows, doc_dir / f"{stem}.png", title)
@@ -965,6 +970,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
         pts = [data.get(s, {}) for s in part.sweeps]
         line = missing_line(part, pts, cost_of.get(part.key), part_cost_ratio(pts, data))
         return [line, ""] if line else []
+
     for pc in costed:   # each point's estimated cost, for the measured-against-estimate words
         for pt in pc.points:
             if pt.point in data.get(pt.sweep, {}):
@@ -990,8 +996,9 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
          "the two points' members share their seeds (the same run.seed: the same lattice shift and weak-bond "
          "pattern), also the paired Student interval of the differences; how often a run breaks any bond is "
          "compared by Fisher's exact odds-ratio interval and, where every run of both sides broke bonds, the "
-         "broken share also as the ratio of the geometric means (Welch on the logs); every verdict below is read from an interval. The previous block, one run per point on a 30 m strip with "
-         "the notch, is in git history (commit 0cc67fa).", ""]
+         "broken share also as the ratio of the geometric means (Welch on the logs); every verdict below is read "
+         "from an interval. The previous block, one run per point on a 30 m strip with the notch, is in git "
+         "history (commit 0cc67fa).", ""]
     # ------------------------------------------------------------ compute plan
     L += ["### Compute plan", "",
           f"Core-hours per part from each sweep's runs: particles from the configuration, steps from the time-step "
