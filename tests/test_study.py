@@ -392,18 +392,20 @@ def test_members_pair_by_seed_and_the_paired_interval_follows_welch():
 def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
     """Per size the runs with any wall-zone break; 1 of 4 runs gives Clopper-Pearson's [0.6 %, 80.6 %]
     (lower end 1 - 0.975^(1/4); upper end the 97.5 % quantile of Beta(2, 3), 0.8059 in the tables); the bonds
-    split into held-band and downstream ones."""
+    split into held-band, edge (one end held) and downstream ones."""
     def pt(scale, walls, held=None):
         ms = [dict(member(0.1, wall=w, seed=k), wall_broken=int(w > 0) * 4,
-                   wall_held_broken=None if held is None else int(w > 0) * held) for k, w in enumerate(walls)]
+                   wall_held_broken=None if held is None else int(w > 0) * held,
+                   wall_edge_broken=None if held is None else int(w > 0) * (3 - held)) for k, w in enumerate(walls)]
         return dict(members=ms, planned=5, scale=scale, arm="seed's words", params={})
 
-    lines = ss.boundary_lines("seed's words", [pt(6.0, [0.0, 0.0]), pt(4.0, [12.9, 0.0], held=4)])
+    lines = ss.boundary_lines("seed's words", [pt(6.0, [0.0, 0.0]), pt(4.0, [12.9, 0.0], held=1)])
     assert stats.clopper_pearson(1, 4) == pytest.approx((1 - 0.975 ** 0.25, 0.8059), abs=1e-4)   # 0.63 %, 81 %
     assert lines == ["* seed's words, the upstream boundary: runs that broke any bond in the wall zone: 6 m 0 of 2, "
                      "4 m 1 of 2: 1 of 4 runs (0.63-81 % of runs, 95 %, Clopper-Pearson); of "
-                     "their 4 bonds 4 have both ends in the held band (held along the flow, free to rotate) and 0 lie "
-                     "downstream of it; the boundary is not clear of breaks at every size."]
+                     "their 4 bonds 1 have both ends in the held band (held along the flow, free to rotate), 2 cross "
+                     "its edge (one end held) and 1 lie downstream of it; the boundary is not clear of breaks at every "
+                     "size."]
     # archived members without the split: the counts stand, the split is left out
     assert "held band" not in ss.boundary_lines("a", [pt(4.0, [12.9, 0.0])])[0]
     none = ss.boundary_lines("a", [pt(6.0, [0.0] * 5)])[0]

@@ -209,6 +209,7 @@ def describe(run_dir: Path) -> dict | None:
         broken_time = np.asarray(rd.broken_time, float)
         switch = float(rd.attrs.get("fracture_after_time", cfg.fracture.after_time))
         weak = np.asarray(rd.weak, bool)
+        held = np.asarray(rd.fixed, bool)   # the particles the run held (x < the domain's x_min + fix_upstream)
     try:
         pre = prefracture.check(folder.path)
     except ValueError:
@@ -217,7 +218,6 @@ def describe(run_dir: Path) -> dict | None:
     xm = 0.5 * (x0[pairs[:, 0], 0] + x0[pairs[:, 1], 0])
     dist = front - xm
     wall = xm - x0[:, 0].min() <= cfg.boundary.fix_upstream + WALL
-    held = x0[:, 0] < x0[:, 0].min() + cfg.boundary.fix_upstream   # the held band (glacier_setup.packing)
     free = broken & ~wall
     far = free & (dist > FAR)
     in_wall = broken & wall
@@ -230,6 +230,7 @@ def describe(run_dir: Path) -> dict | None:
         wall_per_100m=100.0 * int(in_wall.sum()) / width,
         wall_broken=int(in_wall.sum()),
         wall_held_broken=int(np.sum(in_wall & held[pairs[:, 0]] & held[pairs[:, 1]])),
+        wall_edge_broken=int(np.sum(in_wall & (held[pairs[:, 0]] != held[pairs[:, 1]]))),
         bands={b: 100.0 * int(np.sum(free & (dist >= b[0]) & (dist < b[1]))) / width for b in BANDS},
         furthest_broken=float(dist[free].max()) if free.any() else None,
         prefracture_peak=None if pre is None else pre["peak_ratio"],
@@ -739,8 +740,9 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
 
 def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
     """The upstream boundary's check for one arm (``pts``: its points, largest Scale first): per size the runs
-    that broke any bond in the wall zone, those bonds split into the ones with both ends in the held band and
-    the rest, and how often a run breaks any there (Clopper-Pearson, 95 %)."""
+    that broke any bond in the wall zone, those bonds split into the ones with both ends held, the ones across
+    the held band's edge (one end held) and the rest, and how often a run breaks any there (Clopper-Pearson,
+    95 %)."""
     from postprocess.stats import clopper_pearson
 
     per = [(p["scale"], member_values(p, "wall_per_100m")) for p in pts]
@@ -757,10 +759,12 @@ def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
     ms = [m for p in pts for m in p["members"] if (m.get("wall_per_100m") or 0) > 0]
     n_b = [m.get("wall_broken") for m in ms]
     n_h = [m.get("wall_held_broken") for m in ms]
+    n_e = [m.get("wall_edge_broken") for m in ms]
     split = ""
-    if all(v is not None for v in n_b + n_h):
+    if all(v is not None for v in n_b + n_h + n_e):
         split = (f"; of their {sum(n_b)} bonds {sum(n_h)} have both ends in the held band (held along the flow, "
-                 f"free to rotate) and {sum(n_b) - sum(n_h)} lie downstream of it")
+                 f"free to rotate), {sum(n_e)} cross its edge (one end held) and {sum(n_b) - sum(n_h) - sum(n_e)} "
+                 "lie downstream of it")
     return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}; "
             "the boundary is not clear of breaks at every size."]
 
