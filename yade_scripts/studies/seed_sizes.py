@@ -1072,8 +1072,11 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
           f"and the share of its breaks within {EARLY:g} s of the switch to fracture (the lattice's P wave, "
           "sqrt(E / rho) = 1.04 km/s, crosses ~100 m in that time: a share near 100 % is a burst of bonds the "
           "settled state had already overloaded, not fracture that spreads as the load redistributes). The bed "
-          "holds no along-flow force at rest (its drag is viscous, the contacts frictionless), so the held "
-          "upstream band takes the front's push; a single exploratory settling pair of the strong undercut at "
+          "holds no along-flow force at rest (its drag is viscous, the contacts frictionless), and neither does "
+          "the held upstream band: buoyancy as a body force is the water's pressure on the whole submerged "
+          "surface, so nothing outside the ice pushes along the flow and the front's imbalance is carried inside "
+          "the ice (measured on the settled baseline, Scale 5 m: 12.7 kN per m of width on the held band, 4.5e-5 "
+          "of 1/2 rho_i g H^2); a single exploratory settling pair of the strong undercut at "
           "Scale 6 m (2 rows, `contact.friction_angle` 0 and 30 degrees) gave a peak of 1.05 and 0.98 x the "
           "strength, every 10 m bin within 7 %: its far-field tension does not hinge on the frictionless bed.", ""]
     L += prefracture_section(([("baseline", base0)] if base0 is not None else [])
