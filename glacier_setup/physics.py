@@ -440,6 +440,30 @@ def relative_rotation(q: np.ndarray, pairs: np.ndarray, measure: str = "angle") 
     raise ValueError(f"unknown rotation measure {measure!r}")
 
 
+#: what broke a bond, by code (the run's bond ledger and run.h5 ``/bonds/broken_cause``):
+#: 0 intact; 1 "rule": the breakage rule eps + w rot >= eps_c (seed eq. S2, or HiDEM's length form);
+#: 2 "tension": YADE's tension limit (normalAdhesion; with the Python engines the rule's pure-tension part);
+#: 3 "shear": YADE's shear cohesion limit (shearAdhesion; the pair stays a frictional contact);
+#: 4 "cut": removed before the run (a validation specimen's notch);
+#: 5 "unrecorded": broken before causes were recorded (a run resumed from an older checkpoint), or erased by
+#: YADE without a record
+BREAK_CAUSES = ("intact", "rule", "tension", "shear", "cut", "unrecorded")
+
+
+def cause_code(name: str) -> int:
+    """The code of a break cause named as in :data:`BREAK_CAUSES`."""
+    if name not in BREAK_CAUSES[1:]:
+        raise ValueError(f"unknown break cause {name!r}; allowed: {', '.join(BREAK_CAUSES[1:])}")
+    return BREAK_CAUSES.index(name)
+
+
+def cause_counts(codes: np.ndarray) -> dict:
+    """{cause name: number of bonds} of an array of :data:`BREAK_CAUSES` codes, intact bonds and causes with no
+    bond left out (``{"rule": 3, "tension": 1}``)."""
+    n = np.bincount(np.asarray(codes, dtype=np.int64), minlength=len(BREAK_CAUSES))
+    return {name: int(n[k]) for k, name in enumerate(BREAK_CAUSES) if k and n[k]}
+
+
 def breakage_load(strain: np.ndarray, rotation: np.ndarray, bending_weight) -> np.ndarray:
     """HiDEM's bond load eps + w |theta_i - theta_j| (1), seed eq. S2 (w a number or one per bond)."""
     return strain + bending_weight * rotation

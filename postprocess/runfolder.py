@@ -15,7 +15,12 @@ A run folder ``DIR`` holds::
 * ``/particles/position0`` (N,3) m, ``radius`` (N) m, ``mass`` (N) kg,
   ``fixed`` (N) bool;
 * ``/bonds/pairs`` (M,2), ``length0`` (M) m, ``broken_time`` (M) s (NaN: intact),
-  ``weak`` (M) bool (made weak at set-up, ``bonds.porosity``);
+  ``weak`` (M) bool (made weak at set-up, ``bonds.porosity``), ``broken_cause``
+  (M) int8 (0 intact, 1 the breakage rule, 2 YADE's tension limit, 3 its shear
+  cohesion, 4 cut before the run, 5 unrecorded; attribute ``codes``) and
+  ``broken_load_ratio`` (M) float32, (eps + w rot) / eps_c at breakage (NaN:
+  intact or a break by YADE's own limits; runs written before 2026-12-24 have
+  neither);
 * ``/geometry/x`` (nx) m, ``y`` (ny) m and the (ny, nx) rasters ``surface``,
   ``base``, ``bed`` (m), ``friction`` (Pa s m^-1) and ``mask`` (1: ice) of the
   scene the particles were placed in (post-processing reads the bed from here,
@@ -48,15 +53,22 @@ from pathlib import Path
 
 import numpy as np
 
+from glacier_setup.physics import BREAK_CAUSES, cause_counts
+
 UNITS = {
     "position0": "m", "radius": "m", "mass": "kg", "fixed": "1", "pairs": "1", "length0": "m",
     "broken_time": "s", "time": "s", "kinetic_energy": "J", "broken_bonds": "1", "max_speed": "m s^-1",
     "step": "1", "position": "m", "velocity": "m s^-1", "orientation": "1", "bond_strain": "1", "bond_broken": "1",
     "dissipated_viscous": "J", "weak": "1", "x": "m", "y": "m", "surface": "m", "base": "m", "bed": "m",
-    "friction": "Pa s m^-1", "mask": "1",
+    "friction": "Pa s m^-1", "mask": "1", "broken_cause": "1", "broken_load_ratio": "1",
 }
 
 SERIES_KEYS = ("time", "step", "kinetic_energy", "broken_bonds", "max_speed")
+
+#: the per-bond arrays the run writes with every frame (the bond ledger), with their dtypes: when each bond broke
+#: (s, NaN: intact), what broke it (codes of :data:`glacier_setup.physics.BREAK_CAUSES`) and its load at breakage
+#: ((eps + w rot) / eps_c, NaN: intact or not evaluated)
+BOND_RECORDS = {"broken_time": float, "broken_cause": np.int8, "broken_load_ratio": np.float32}
 
 
 def atomic_write_text(path: Path, text: str) -> None:
@@ -186,7 +198,7 @@ class RunWriter:
                     f.copy("geometry", g)
                 b = g.create_group("bonds")
                 for k in f["bonds"]:
-                    if k != "broken_time":
+                    if k not in BOND_RECORDS:
                         f.copy(f"bonds/{k}", b)
 
             _h5_atomic(self.dir / "static.h5", fill_static)
@@ -205,12 +217,13 @@ class RunWriter:
             _h5_atomic(self.frames_dir / f"{int(name):06d}.h5", _copy_group(parent.h5["frames"][name]))
         self.frames = [(int(n), float(parent.h5["frames"][n].attrs["time"])) for n in names]
 
-    def publish(self, series: dict, bonds_broken_time: np.ndarray, status: str) -> None:
-        """Replace run.h5 by an index linking static.h5 and the frames written so far."""
+    def publish(self, series: dict, bonds: dict, status: str) -> None:
+        """Replace run.h5 by an index linking static.h5 and the frames written so far (``bonds``: the ledger's
+        per-bond arrays, :data:`BOND_RECORDS`)."""
         import h5py
 
         def fill(f):
-            self._root(f, series, bonds_broken_time, status, completed=False)
+            self._root(f, series, bonds, status, completed=False)
             f["particles"] = h5py.ExternalLink("static.h5", "/particles")
             with h5py.File(self.dir / "static.h5", "r") as st:
                 names = list(st["bonds"])
@@ -224,7 +237,7 @@ class RunWriter:
 
         _h5_atomic(self.dir / "run.h5", fill)
 
-    def _root(self, f, series, broken_time, status, completed):
+    def _root(self, f, series, bonds, status, completed):
         for k, v in self.attrs.items():
             f.attrs[k] = v
         f.attrs["completed"] = bool(completed)
@@ -234,14 +247,18 @@ class RunWriter:
         for k, v in series.items():
             _dataset(s, k, np.asarray(v))
         b = f.require_group("bonds")
-        _dataset(b, "broken_time", np.asarray(broken_time, dtype=float))
+        for k in BOND_RECORDS:
+            if k in bonds:
+                _dataset(b, k, np.asarray(bonds[k], dtype=BOND_RECORDS[k]))
+        if "broken_cause" in b:
+            b["broken_cause"].attrs["codes"] = ", ".join(f"{k} {name}" for k, name in enumerate(BREAK_CAUSES))
 
-    def finalize(self, series: dict, bonds_broken_time: np.ndarray, status: str, completed: bool) -> None:
+    def finalize(self, series: dict, bonds: dict, status: str, completed: bool) -> None:
         """Consolidate everything into one self-contained run.h5 and remove the helper files."""
         import h5py
 
         def fill(f):
-            self._root(f, series, bonds_broken_time, status, completed)
+            self._root(f, series, bonds, status, completed)
             with h5py.File(self.dir / "static.h5", "r") as st:
                 st.copy("particles", f)
                 if "geometry" in st:
@@ -617,6 +634,29 @@ class RunData:
     @property
     def broken_time(self) -> np.ndarray:
         return self.h5["bonds"]["broken_time"][()]
+
+    @property
+    def broken_cause(self) -> np.ndarray | None:
+        """(M,) int8, what broke each bond (codes of :data:`glacier_setup.physics.BREAK_CAUSES`: 0 intact, 1 the
+        breakage rule, 2 YADE's tension limit, 3 its shear cohesion, 4 cut before the run, 5 unrecorded); None
+        in runs written before causes were recorded."""
+        b = self.h5["bonds"]
+        return b["broken_cause"][()] if "broken_cause" in b else None
+
+    @property
+    def broken_load_ratio(self) -> np.ndarray | None:
+        """(M,) 1, each broken bond's load at breakage, (eps + w rot) / eps_c (NaN: intact, or broken by YADE's
+        own limits); None in runs written before it was recorded."""
+        b = self.h5["bonds"]
+        return b["broken_load_ratio"][()].astype(float) if "broken_load_ratio" in b else None
+
+    def cause_counts(self, idx=None) -> dict | None:
+        """{cause name: broken bonds} over all bonds or the bond indices ``idx`` (causes with none left out); None
+        in runs written before causes were recorded."""
+        c = self.broken_cause
+        if c is None:
+            return None
+        return cause_counts(c if idx is None else c[np.asarray(idx, dtype=np.int64)])
 
     @property
     def weak(self) -> np.ndarray:

@@ -30,7 +30,9 @@ def final_frame(run_dir: Path) -> dict:
         names = sorted(f["frames"])
         g = f["frames"][names[-1]]
         return dict(n=len(names), time=g.attrs["time"], position=g["position"][()], broken=g["bond_broken"][()],
-                    series=f["series/kinetic_energy"][()], completed=bool(f.attrs["completed"]))
+                    series=f["series/kinetic_energy"][()], completed=bool(f.attrs["completed"]),
+                    cause=f["bonds/broken_cause"][()], load=f["bonds/broken_load_ratio"][()],
+                    broken_time=f["bonds/broken_time"][()])
 
 
 def wait_for(path: Path, timeout: float = 120.0):
@@ -71,6 +73,17 @@ def test_writing_checkpoints_leaves_the_trajectory_bit_for_bit(tmp_path, referen
 
 
 @pytest.mark.yade
+def test_every_broken_bond_records_what_broke_it(reference):
+    """The compiled law breaks a bond when its load eps + w |theta_i - theta_j| reaches eps_c (seed eq. S2),
+    and YADE's own limits are out of reach (normalCohesion and shearCohesion 1e30 Pa): so every break of the
+    overhang is the rule's, at a load ratio (eps + w rot) / eps_c >= 1, and only intact bonds have no cause."""
+    cause, load, t = reference["cause"], reference["load"], reference["broken_time"]
+    assert np.array_equal(cause > 0, np.isfinite(t)) and (cause > 0).sum() == reference["broken"].sum() > 0
+    assert set(np.unique(cause[cause > 0])) == {1}          # "rule"
+    assert np.all(load[cause > 0] >= 1.0 - 1e-6) and np.isnan(load[cause == 0]).all()
+
+
+@pytest.mark.yade
 def test_sigkill_then_resume_matches_uninterrupted_run(tmp_path, reference):
     """SIGKILL in the middle, --resume to the end: same broken bonds, positions equal to round-off.
 
@@ -92,6 +105,9 @@ def test_sigkill_then_resume_matches_uninterrupted_run(tmp_path, reference):
     got = final_frame(out)
     assert got["completed"] and got["n"] == reference["n"] and got["time"] == reference["time"]
     assert np.array_equal(got["broken"], reference["broken"]) and got["broken"].any()
+    # the checkpoint keeps what broke each bond and at what load (bonds broken before the kill included)
+    assert np.array_equal(got["cause"], reference["cause"])
+    np.testing.assert_allclose(got["load"], reference["load"], rtol=1e-6)
     np.testing.assert_allclose(got["position"], reference["position"], rtol=0, atol=1e-8)
     np.testing.assert_allclose(got["series"], reference["series"], rtol=1e-6)
     m = json.loads((out / "manifest.json").read_text())

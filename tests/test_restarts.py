@@ -27,7 +27,7 @@ def final(run_dir: Path) -> dict:
         names = sorted(f["frames"])
         g = f["frames"][names[-1]]
         return dict(time=float(g.attrs["time"]), position=g["position"][()], broken=g["bond_broken"][()],
-                    frames=len(names))
+                    frames=len(names), cause=f["bonds/broken_cause"][()], load=f["bonds/broken_load_ratio"][()])
 
 
 # ---------------------------------------------------------------- checks before any run
@@ -116,7 +116,12 @@ def test_an_extended_run_equals_a_run_to_the_longer_duration(tmp_path, engines):
     assert json.loads((short / "manifest.json").read_text())["engines"] == engines
     a, b = final(short), final(long_)
     assert a["frames"] == b["frames"] and a["time"] == pytest.approx(3.0, abs=1e-3)
-    assert np.array_equal(a["broken"], b["broken"])
+    assert np.array_equal(a["broken"], b["broken"]) and np.array_equal(a["cause"], b["cause"])
+    # what broke the overhang's bonds: with the compiled law the rule alone (YADE's limits are 1e30 Pa); with the
+    # Python engines the rule or YADE's tension limit, its pure-tension part (normalAdhesion = kn eps_c L)
+    broke = a["cause"][a["cause"] > 0]
+    assert len(broke) and set(broke) <= ({1} if engines == "compiled" else {1, 2})
+    assert np.all(a["load"][a["cause"] == 1] >= 1.0 - 1e-6)
     np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=1e-8)
     m = json.loads((short / "manifest.json").read_text())
     assert m["completed"] and m["resumed"][-1]["set"] == ["run.duration=3.0"]

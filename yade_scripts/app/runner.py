@@ -418,7 +418,7 @@ class Run:
                 self.write_checkpoint(signame)
                 self.update_manifest(status="interrupted", completed=False)
                 (self.dir / ".pid").unlink(missing_ok=True)
-                self.writer.publish(sim.output.series_arrays(), sim.broken_time, "interrupted")
+                self.writer.publish(sim.output.series_arrays(), sim.bonds.records(), "interrupted")
                 return 128 + int(sig.received)
         return self.finish(status, code)
 
@@ -459,7 +459,7 @@ class Run:
         completed = status == "completed"
         (self.dir / ".pid").unlink(missing_ok=True)
         self.update_manifest(status=status, completed=False)
-        self.writer.finalize(sim.output.series_arrays(), sim.broken_time, status, completed)
+        self.writer.finalize(sim.output.series_arrays(), sim.bonds.records(), status, completed)
         if completed and not self.cfg.run.keep_final_checkpoint:
             for old in self.dir.glob("checkpoint_*"):
                 shutil.rmtree(old, ignore_errors=True)
@@ -695,7 +695,7 @@ def _set_up(run: "Run", cfg: Config, out: Path, packing: Packing, info: dict, pa
         sim.output.write(sim.output.arrays(), sim.time)
     else:
         sim.health.keep()
-        writer.publish(sim.output.series_arrays(), sim.broken_time, "running")
+        writer.publish(sim.output.series_arrays(), sim.bonds.records(), "running")
     run.update_manifest()
     log.info(f"running {cfg.run.duration} s of simulated time (fracture after {cfg.fracture.after_time} s), "
              f"dt = {sim.dt_run:.4g} s, damping {cfg.damping.mode}")

@@ -1,6 +1,7 @@
 """The scene's shared records: what one term writes and others read, without reaching into each other.
 
-* :class:`BondLedger` (``sim.bonds``): which bonds are broken and when;
+* :class:`BondLedger` (``sim.bonds``): which bonds are broken, when, by
+  what (:data:`glacier_setup.physics.BREAK_CAUSES`) and at what load;
   written only by the breakage term (which emits ``bonds_broke``), read by
   the damping (the damped pairs), the output (frames, series) and the health
   checks (the last good state).
@@ -17,15 +18,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from glacier_setup.physics import cause_code, cause_counts
+
 SERIES_KEYS = ("time", "step", "kinetic_energy", "broken_bonds", "max_speed")
 
 
 class BondLedger:
-    """Broken flags (M,) bool and breaking times (M,) s (NaN: intact) of the packing's bonds."""
+    """Per bond of the packing (M,): broken flags (bool), breaking times (s; NaN: intact), causes (int8 codes of
+    :data:`glacier_setup.physics.BREAK_CAUSES`; 0: intact) and the load at breakage as (eps + w rot) / eps_c (1; NaN: intact, or a
+    break by one of YADE's own limits, where the rule's load is not evaluated)."""
 
     def __init__(self, n_bonds: int, events):
         self.broken = np.zeros(n_bonds, dtype=bool)
         self.broken_time = np.full(n_bonds, np.nan)
+        self.broken_cause = np.zeros(n_bonds, dtype=np.int8)
+        self.broken_load_ratio = np.full(n_bonds, np.nan)
         self.events = events
         self.syncer = None   # a callable that brings the ledger up to date (the compiled law's drain)
 
@@ -34,25 +41,49 @@ class BondLedger:
         if self.syncer is not None:
             self.syncer()
 
-    def mark(self, idx: np.ndarray, t) -> None:
-        """Bonds ``idx`` broke at time ``t`` (s; one time, or one per bond); emits ``bonds_broke``."""
+    def mark(self, idx: np.ndarray, t, cause, ratio=np.nan) -> None:
+        """Bonds ``idx`` broke at time ``t`` (s; one time, or one per bond) by ``cause`` (a name of
+        :data:`glacier_setup.physics.BREAK_CAUSES`, or one code per bond) at load ``ratio`` ((eps + w rot) / eps_c; one, or one per bond;
+        NaN: not evaluated); emits ``bonds_broke``."""
         idx = np.asarray(idx, dtype=np.int64)
         if not len(idx):
             return
         self.broken[idx] = True
         self.broken_time[idx] = t
+        self.broken_cause[idx] = cause_code(cause) if isinstance(cause, str) else np.asarray(cause, dtype=np.int8)
+        self.broken_load_ratio[idx] = ratio
         self.events.emit("bonds_broke", idx=idx)
+
+    def cause_counts(self, idx=None) -> dict:
+        """{cause name: number of broken bonds} over all bonds or the bond indices ``idx`` (causes with none left
+        out)."""
+        return cause_counts(self.broken_cause if idx is None else self.broken_cause[np.asarray(idx, dtype=np.int64)])
+
+    def records(self) -> dict:
+        """The per-bond arrays a run folder keeps (run.h5 /bonds): ``broken_time`` (s), ``broken_cause`` (code)
+        and ``broken_load_ratio`` (1)."""
+        return dict(broken_time=self.broken_time, broken_cause=self.broken_cause,
+                    broken_load_ratio=self.broken_load_ratio)
 
     @property
     def n_broken(self) -> int:
         return int(self.broken.sum())
 
     def state_dict(self) -> dict:
-        return dict(broken=self.broken, broken_time=self.broken_time)
+        return dict(broken=self.broken, broken_time=self.broken_time, broken_cause=self.broken_cause,
+                    broken_load_ratio=self.broken_load_ratio)
 
     def load_state_dict(self, state: dict) -> None:
+        """Restore :meth:`state_dict`; a checkpoint written before causes were recorded gives its broken bonds the
+        cause "unrecorded" and no load."""
         self.broken = np.array(state["broken"], dtype=bool)
         self.broken_time = np.array(state["broken_time"], dtype=float)
+        if "broken_cause" in state:
+            self.broken_cause = np.array(state["broken_cause"], dtype=np.int8)
+            self.broken_load_ratio = np.array(state["broken_load_ratio"], dtype=float)
+        else:
+            self.broken_cause = np.where(self.broken, cause_code("unrecorded"), 0).astype(np.int8)
+            self.broken_load_ratio = np.full(len(self.broken), np.nan)
 
 
 class EnergyLedger:

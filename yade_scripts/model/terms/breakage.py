@@ -16,7 +16,7 @@ Two parts, both only after fracture is enabled (``fracture.after_time``):
 A broken bond carries no force and never heals; the pair becomes a
 Hertz-Mindlin contact while it touches (see :mod:`.contacts`). The breakage
 term owns the bond ledger ``sim.bonds`` (which bonds broke, when; it emits
-``bonds_broke``), switches fracture on when the fracture phase begins (event
+``bonds_broke``; and by what and at what load, :data:`glacier_setup.physics.BREAK_CAUSES`), switches fracture on when the fracture phase begins (event
 ``phase_changed``) and reconciles its ledger with YADE's bonds before every
 frame (event ``before_frame``).
 
@@ -36,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from glacier_setup import physics as ph
+from glacier_setup.physics import cause_code
 
 from .base import EngineInfo, Term, py_runner, revive
 
@@ -172,12 +173,14 @@ class Breakage(Term):
         ok = (pos < len(self._keys)) & (self._keys[np.minimum(pos, len(self._keys) - 1)] == keys)
         idx = self._order[pos[ok]]
         times = np.array([r[2] for r in recs], dtype=float)[ok]
-        ratios = [float(r[3]) for r in recs if r[4] == "rule"]
-        if ratios:
-            self.max_overload = max(self.max_overload, max(ratios))
+        ratio = np.array([float(r[3]) for r in recs], dtype=float)[ok]
+        cause = np.array([cause_code(r[4]) for r in recs], dtype=np.int8)[ok]
+        rule = cause == cause_code("rule")
+        if rule.any():
+            self.max_overload = max(self.max_overload, float(ratio[rule].max()))
         fresh = ~self.ledger.broken[idx]
         if fresh.any():
-            self.ledger.mark(idx[fresh], times[fresh])
+            self.ledger.mark(idx[fresh], times[fresh], cause[fresh], ratio[fresh])
         return int(fresh.sum())
 
     def run(self) -> int:
@@ -210,19 +213,28 @@ class Breakage(Term):
         if fresh is not None and fresh.any():
             self._overload(load[fresh] / cfg.strain_threshold)
         O, CohFrictPhys = sim.O, sim.w.CohFrictPhys
-        newly = []
-        for k in intact[over].tolist():
+        ratio = load / cfg.strain_threshold
+        newly, causes, ratios = [], [], []
+        rule, tension = cause_code("rule"), cause_code("tension")
+        for k, r in zip(intact[over].tolist(), ratio[over].tolist()):
             i, j = int(bonds[k, 0]), int(bonds[k, 1])
             inter = O.interactions[i, j] if O.interactions.has(i, j) else None
-            if inter is not None and isinstance(inter.phys, CohFrictPhys):
+            # a bond YADE erased since the last check broke by its tension limit (the rule's pure-tension part)
+            mine = inter is not None and isinstance(inter.phys, CohFrictPhys)
+            if mine:
                 O.interactions.erase(i, j)
             newly.append(k)
+            causes.append(rule if mine else tension)
+            ratios.append(r if mine else np.nan)
         for k in cand.tolist():
             i, j = int(bonds[k, 0]), int(bonds[k, 1])
             if not O.interactions.has(i, j) or not isinstance(O.interactions[i, j].phys, CohFrictPhys):
                 newly.append(k)
+                causes.append(tension)
+                ratios.append(np.nan)
         if newly:
-            self._mark(np.array(newly, dtype=np.int64))
+            self.ledger.mark(np.array(newly, dtype=np.int64), sim.time, np.array(causes, dtype=np.int8),
+                             np.array(ratios, dtype=float))
         return len(newly)
 
     def _overload(self, loads: np.ndarray) -> None:
@@ -250,9 +262,6 @@ class Breakage(Term):
                 f"use a smaller fracture.check_interval (1 checks every step), or raise "
                 f"fracture.max_overload = {cfg.max_overload}", kind="bonds overloaded")
 
-    def _mark(self, idx: np.ndarray) -> None:
-        self.ledger.mark(idx, self.sim.time)
-
     def cut(self, mask: np.ndarray) -> None:
         """Remove bonds before a run (a notch of a validation specimen): erased in YADE, counted as broken."""
         sim = self.sim
@@ -263,7 +272,7 @@ class Breakage(Term):
             law = sim.laws["beam"]
             law.brokenPairs = list(law.brokenPairs) + [(int(sim.pk.bonds[k, 0]), int(sim.pk.bonds[k, 1]))
                                                        for k in idx.tolist()]
-        self._mark(idx)
+        self.ledger.mark(idx, sim.time, "cut")
 
     def reconcile(self) -> int:
         """Compare the bookkeeping with YADE's intact bonds (a full loop); returns the bonds found broken."""
@@ -277,7 +286,9 @@ class Breakage(Term):
         alive = np.isin(key, pairs[:, 0] * sim.N + pairs[:, 1])
         missing = np.flatnonzero(~alive & ~self.broken)
         if len(missing):
-            self._mark(missing)
+            # the Python engines' pure tension is YADE's (normalAdhesion, erased between checks); the compiled law
+            # records every break it makes, so a bond erased without a record is unaccounted for
+            self.ledger.mark(missing, sim.time, "unrecorded" if self.compiled else "tension")
         return len(missing)
 
     # ---- checkpoints

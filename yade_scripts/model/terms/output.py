@@ -119,7 +119,7 @@ class Output(Term):
         sink.write_frame(self.frame_index, t, arrays, kind)
         self.frame_index += 1
         self.last_frame_step = self.sim.iter
-        sink.publish(self.series.arrays(), self.sim.bonds.broken_time, self.status)
+        sink.publish(self.series.arrays(), self.sim.bonds.records(), self.status)
 
     def finish(self) -> None:
         """After the last step: a series sample and a frame of the final state (unless this step has them)."""
