@@ -414,6 +414,59 @@ def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
     assert ss.boundary_lines("a", [dict(members=[], planned=5, scale=6.0)]) == []
 
 
+def test_the_boundary_check_says_what_broke_the_wall_zone_bonds():
+    """Members that kept their causes say how many wall-zone bonds the breakage rule broke (and at what load) and
+    how many YADE's own limits did; members run before causes were kept are counted as not saying."""
+    def m(seed, rule=None, yade=0, lost=0, load=None):
+        return dict(member(0.1, wall=12.9, seed=seed), wall_broken=4, wall_held_broken=0, wall_edge_broken=4,
+                    wall_by_rule=rule, wall_by_yade_limits=None if rule is None else yade,
+                    wall_unrecorded=None if rule is None else lost, wall_load_max=load)
+
+    pts = [dict(members=[m(0, rule=3, yade=1, load=1.0712), m(1)], planned=5, scale=4.0, arm="a", params={})]
+    line = ss.boundary_lines("a", pts)[0]
+    assert ("; what broke them (1 of 2 runs say): 3 by the breakage rule (load at breakage up to 1.07 x eps_c), 1 by "
+            "YADE's tension or shear limit; the boundary") in line
+    pts[0]["members"][1] = m(1, rule=2, lost=2)
+    assert "(2 of 2 runs say): 5 by the breakage rule" in ss.boundary_lines("a", pts)[0]
+    assert "2 unrecorded (broken before a resume from an older checkpoint)" in ss.boundary_lines("a", pts)[0]
+    assert ss.wall_cause_words([m(0), m(1)]) == ""
+    # from the run's per-bond codes (0 intact, 1 rule, 2 tension, 3 shear, 5 unrecorded)
+    cause = np.array([1, 1, 2, 0, 3, 5], np.int8)
+    load = np.array([1.2, 1.01, np.nan, np.nan, np.nan, np.nan])
+    broken, wall = cause > 0, np.array([False, True, True, False, False, True])
+    assert ss.break_causes(cause, load, broken, wall) == dict(
+        broken_by_rule=2, broken_by_yade_limits=2, broken_unrecorded=1, wall_by_rule=1, wall_by_yade_limits=1,
+        wall_unrecorded=1, wall_load_max=1.01)
+    assert set(ss.break_causes(None, None, broken, wall).values()) == {None}
+
+
+def test_members_with_near_equal_lattice_shifts_are_named():
+    """run.seed draws u in [0, 1), the lattice shift along the flow as a fraction of its period: seeds 0 and 2
+    draw 0.8897 and 0.8946 (numpy PCG64, SeedSequence([seed, 1])), 0.005 of a period apart, so at every size their
+    members are near-copies; 0.001 and 0.99 are 0.011 apart on the circle (a whole period places the same
+    lattice)."""
+    from conftest import ROOT
+    from glacier_setup.config import load_config
+
+    cfg = load_config(ROOT / "configs" / "study" / "fixed_strip.toml")
+    u = [ss.shift_fraction(cfg.replace(**{"run.seed": k})) for k in range(5)]
+    assert u[0] == pytest.approx(0.8897, abs=1e-4) and u[2] == pytest.approx(0.8946, abs=1e-4)
+    assert ss.shift_fraction(cfg.replace(**{"particles.origin_shift": 0.0})) == 0.0
+
+    def pts(us):
+        return [dict(members=[dict(member(0.5, seed=k), shift_fraction=v) for k, v in enumerate(us)], planned=5,
+                     scale=s, arm="a", params={}) for s in (6.0, 4.0)]
+
+    line = ss.shift_lines("a", pts(u[:3]))[0]
+    assert line.startswith("* a, the members' lattice shifts (fraction of the lattice period along the flow, by "
+                           "run.seed, the same at every size): seed 0 0.890, seed 1 0.332, seed 2 0.895; seeds 0 "
+                           "and 2 lie 0.005 of a period apart (under 0.02)")
+    assert "seeds 0 and 1" in ss.shift_lines("a", pts([0.001, 0.99]))[0]      # 0.011 on the circle
+    assert "apart" not in ss.shift_lines("a", pts([0.1, 0.5]))[0]
+    assert ss.shift_lines("a", pts([0.0, 0.0])) == []                         # no shift drawn
+    assert ss.shift_lines("a", [dict(members=[member(0.5)], planned=5, scale=5.0, arm="a", params={})]) == []
+
+
 def test_far_field_breaks_name_how_many_are_weak_bonds():
     """HiDEM's porosity makes 10 % of the bonds weak (0.1 Pa): 11 far-field breaks in one of two runs, all weak;
     an arm without far-field breaks, or with a member archived before the split, gets no line."""

@@ -45,6 +45,7 @@ SEED_EXPONENT = math.log(SEED_BROKEN[1.75] / SEED_BROKEN[4.0]) / math.log(1.75 /
 FRONT = 100.0                         # m, the front zone: bonds within this distance of the front
 FAR = 100.0                           # m, the seed's "more than 100 m upstream"
 WALL = 50.0                           # m, the wall zone: the held upstream band and this much ice downstream of it
+CLOSE_SHIFT = 0.02                    # 1, members whose lattice shifts differ by less (of a period): near-copies
 BANDS = ((0.0, 50.0), (50.0, 100.0), (100.0, 200.0), (200.0, 320.0))   # m from the front: where fractures sit
 #: s, the first moments of the fracture phase. The lattice's P wave, c = sqrt(E / rho) = sqrt(1 GPa / 930 kg
 #: m^-3) = 1.04 km/s, crosses about 100 m in that time: a bond broken within EARLY of the switch broke under
@@ -210,6 +211,7 @@ def describe(run_dir: Path) -> dict | None:
         switch = float(rd.attrs.get("fracture_after_time", cfg.fracture.after_time))
         weak = np.asarray(rd.weak, bool)
         held = np.asarray(rd.fixed, bool)   # the particles the run held (x < the domain's x_min + fix_upstream)
+        cause, load = rd.broken_cause, rd.broken_load_ratio   # None: a run written before causes were kept
     try:
         pre = prefracture.check(folder.path)
     except ValueError:
@@ -231,6 +233,8 @@ def describe(run_dir: Path) -> dict | None:
         wall_broken=int(in_wall.sum()),
         wall_held_broken=int(np.sum(in_wall & held[pairs[:, 0]] & held[pairs[:, 1]])),
         wall_edge_broken=int(np.sum(in_wall & (held[pairs[:, 0]] != held[pairs[:, 1]]))),
+        **break_causes(cause, load, broken, in_wall),
+        shift_fraction=shift_fraction(cfg),
         bands={b: 100.0 * int(np.sum(free & (dist >= b[0]) & (dist < b[1]))) / width for b in BANDS},
         furthest_broken=float(dist[free].max()) if free.any() else None,
         prefracture_peak=None if pre is None else pre["peak_ratio"],
@@ -247,6 +251,35 @@ def describe(run_dir: Path) -> dict | None:
         profile=mt.broken_by_distance(x0, pairs, broken, front, width, 10.0, min(cfg.scene.length, 400.0)),
     )
     return s
+
+
+def shift_fraction(cfg) -> float:
+    """The run's lattice origin shift along the flow as a fraction of the lattice's period there (1; u x
+    particles.origin_shift, :func:`glacier_setup.packing.origin_shift_distance`): shifts that differ by a whole
+    period place the same lattice, so two members are alike when their fractions are close on a circle."""
+    from glacier_setup.lattice import X_PERIOD
+    from glacier_setup.packing import origin_shift_distance
+
+    return origin_shift_distance(cfg) / (X_PERIOD[cfg.particles.lattice] * cfg.sphere_diameter)
+
+
+def break_causes(cause: np.ndarray | None, load: np.ndarray | None, broken: np.ndarray, in_wall: np.ndarray) -> dict:
+    """What broke a run's bonds (codes of :data:`glacier_setup.physics.BREAK_CAUSES`): over all its broken bonds
+    and over those in the wall zone, the counts by the breakage rule, by YADE's own limits (tension or shear
+    cohesion) and unrecorded, and the largest load at breakage in the wall zone ((eps + w rot) / eps_c); every
+    value None for a run written before causes were kept."""
+    keys = ("broken_by_rule", "broken_by_yade_limits", "broken_unrecorded", "wall_by_rule", "wall_by_yade_limits",
+            "wall_unrecorded", "wall_load_max")
+    if cause is None:
+        return dict.fromkeys(keys)
+    from glacier_setup.physics import cause_code
+
+    rule, yade_limit = cause == cause_code("rule"), np.isin(cause, [cause_code("tension"), cause_code("shear")])
+    lost = cause == cause_code("unrecorded")
+    w_load = load[in_wall & rule] if load is not None else np.zeros(0)
+    return dict(zip(keys, (int(np.sum(broken & rule)), int(np.sum(broken & yade_limit)), int(np.sum(broken & lost)),
+                           int(np.sum(in_wall & rule)), int(np.sum(in_wall & yade_limit)), int(np.sum(in_wall & lost)),
+                           float(np.nanmax(w_load)) if len(w_load) else None)))
 
 
 def early_share(broken_time: np.ndarray, switch: float, early: float = EARLY) -> float | None:
@@ -714,7 +747,7 @@ def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[l
     arms = {arm: sorted(a, key=lambda t: -t[2]["scale"]) for arm, a in arms.items()}   # largest Scale first
     L += [*POINT_HEAD, *(point_row(pid, p) for a in arms.values() for _, pid, p in a), ""]
     bl = [ln for arm, a in arms.items() for pts in [[p for _, _, p in a]]
-          for ln in boundary_lines(arm, pts) + far_weak_lines(arm, pts)]
+          for ln in boundary_lines(arm, pts) + far_weak_lines(arm, pts) + shift_lines(arm, pts)]
     L += bl + [""] if bl else []
     fits: dict = {}
     for key, words in MEASURES.items():
@@ -765,8 +798,55 @@ def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
         split = (f"; of their {sum(n_b)} bonds {sum(n_h)} have both ends in the held band (held along the flow, "
                  f"free to rotate), {sum(n_e)} cross its edge (one end held) and {sum(n_b) - sum(n_h) - sum(n_e)} "
                  "lie downstream of it")
-    return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}; "
-            "the boundary is not clear of breaks at every size."]
+    return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}"
+            f"{wall_cause_words(ms)}; the boundary is not clear of breaks at every size."]
+
+
+def wall_cause_words(ms: list[dict]) -> str:
+    """What broke the wall-zone bonds of the members ``ms`` (:func:`break_causes`): by the breakage rule (with
+    the largest load at breakage) or by YADE's own limits; how many members do not say (run before causes were
+    kept); "" when none says."""
+    known = [m for m in ms if m.get("wall_by_rule") is not None]
+    if not known:
+        return ""
+    rule = sum(m["wall_by_rule"] for m in known)
+    yade = sum(m["wall_by_yade_limits"] for m in known)
+    lost = sum(m["wall_unrecorded"] for m in known)
+    loads = [m["wall_load_max"] for m in known if m.get("wall_load_max") is not None]
+    words = f"; what broke them ({len(known)} of {len(ms)} runs say): {rule} by the breakage rule"
+    if loads:
+        words += f" (load at breakage up to {max(loads):.3g} x eps_c)"
+    words += f", {yade} by YADE's tension or shear limit"
+    if lost:
+        words += f", {lost} unrecorded (broken before a resume from an older checkpoint)"
+    return words
+
+
+def shift_lines(arm: str, pts: list[dict], close: float = CLOSE_SHIFT) -> list[str]:
+    """The lattice shifts of one arm's members by run.seed (fractions of the period along the flow, the same at
+    every size for a seed) and the pairs of seeds closer than ``close`` of a period (on a circle: a whole period
+    places the same lattice), whose members are close to copies of one microstructure; nothing when a member
+    lacks its shift (archived before it was recorded) or no member has a shift."""
+    ms = [m for p in pts for m in p["members"]]
+    if not ms or any(m.get("shift_fraction") is None for m in ms):
+        return []
+    by_seed: dict[int, set] = {}
+    for m in ms:
+        by_seed.setdefault(int(m["seed"]), set()).add(round(float(m["shift_fraction"]), 6))
+    if all(v == {0.0} for v in by_seed.values()):
+        return []
+    if any(len(v) > 1 for v in by_seed.values()):   # another origin_shift per size: no per-seed list
+        return []
+    u = {k: next(iter(v)) for k, v in sorted(by_seed.items())}
+    pairs = [(a, b, min(abs(u[a] - u[b]), 1.0 - abs(u[a] - u[b]))) for a in u for b in u if a < b]
+    near = [(a, b, d) for a, b, d in pairs if d < close]
+    words = (f"* {arm}, the members' lattice shifts (fraction of the lattice period along the flow, by run.seed, "
+             f"the same at every size): " + ", ".join(f"seed {k} {v:.3f}" for k, v in u.items()))
+    if near:
+        words += ("; " + ", ".join(f"seeds {a} and {b} lie {d:.3f} of a period apart" for a, b, d in near)
+                  + f" (under {close:g}), so their members are close to copies of one microstructure: drawn "
+                  "independently, as the interval assumes, but fewer distinct lattices than members")
+    return [words + "."]
 
 
 def far_weak_lines(arm: str, pts: list[dict]) -> list[str]:
