@@ -147,6 +147,26 @@ def test_a_branch_starts_from_another_runs_checkpoint(tmp_path):
     assert r.returncode == 2 and "particles.diameter" in r.stderr
 
 
+def frame_times(run_dir: Path) -> list[float]:
+    with h5py.File(run_dir / "run.h5", "r") as f:
+        return [float(f["frames"][n].attrs["time"]) for n in sorted(f["frames"])]
+
+
+def test_frames_keep_their_interval_across_extensions_and_branches(tmp_path):
+    """Frames fall at the multiples of run.output_interval: a run that ended between two of them (1.25 s with
+    0.5 s) and is extended goes on at 1.5 s, not one interval after its final frame; a branch with another
+    interval (0.1 s) writes a frame every 0.1 s after its start, not one every step until the old frame count
+    catches up with the new interval."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    hidem("run", BLOCK, "--out", a, "--no-progress", "--quiet", *sets(*QUICK, "run.duration=1.25"), check=True)
+    hidem("run", "--resume", a, "--no-progress", "--quiet", "--set", "run.duration=1.6", check=True)
+    np.testing.assert_allclose(frame_times(a), [0.0, 0.5, 1.0, 1.25, 1.5, 1.6], atol=2e-3)
+    hidem("run", BLOCK, "--from", a, "--out", b, "--no-progress", "--quiet",
+          *sets(*QUICK, "run.duration=1.85", "run.output_interval=0.1"), check=True)
+    np.testing.assert_allclose(frame_times(b), [0.0, 0.5, 1.0, 1.25, 1.5, 1.6, 1.7, 1.8, 1.85], atol=2e-3)
+    assert "frames: after t = 1.6 s every 0.1 s, from t = 1.7 s" in (b / "log.txt").read_text()
+
+
 # ---------------------------------------------------------------- every subcommand on every bad folder
 
 def _bad_folder(kind: str, tmp_path: Path) -> tuple[Path, object]:

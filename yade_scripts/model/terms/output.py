@@ -14,7 +14,10 @@ PyRunner ``output``, which plans its own next call from the simulated time
   Before it the term emits ``before_frame``: the breakage term reconciles
   its ledger with YADE's bonds and the health term checks the
   state. With ``output.frames = false`` only the first and the last frame are
-  written.
+  written. A run continued from a checkpoint keeps that schedule; where it no
+  longer fits (a branch with another ``run.output_interval``, or an extension
+  of a run that ended between two nominal times) the frames go on at the
+  multiples of the interval after the checkpoint's time.
 
 Frames go to the scene's *sink* (``sim.sink``: the run folder's writer, see
 :class:`postprocess.runfolder.RunWriter`); without one (a plain YADE session,
@@ -43,6 +46,8 @@ class Output(Term):
         self.frame_index = 0
         self.last_frame_step = -1
         self.status = "running"
+        # the schedule's origin: frame k is due at anchor_time + (k - anchor_index) x output_interval
+        self.anchor_time, self.anchor_index = 0.0, 0
 
     def build(self) -> None:
         self.engine = py_runner(self.sim.w, "output", 1)
@@ -66,8 +71,25 @@ class Output(Term):
 
     # ---- schedule
     def next_frame_time(self) -> float:
-        """Nominal time of the next regular frame (frame k at k output_interval)."""
-        return self.frame_index * self.cfg.run.output_interval
+        """Nominal time of the next regular frame (s): frame k at anchor_time + (k - anchor_index) x
+        output_interval, i.e. k x output_interval unless :meth:`reanchor` moved the origin."""
+        return self.anchor_time + (self.frame_index - self.anchor_index) * self.cfg.run.output_interval
+
+    def reanchor(self, interval_before: float | None) -> bool:
+        """After a checkpoint is loaded: keep the frame schedule if it fits this configuration, else go on at the
+        multiples of run.output_interval after the current time. It fits when the interval is the one the
+        checkpoint ran with (``interval_before``, s; None for checkpoints that do not say) and the next frame is
+        due within one interval of now (neither already past nor skipped). Returns whether it moved."""
+        sim, dt_out = self.sim, self.cfg.run.output_interval
+        if self.frame_index == 0:
+            return False
+        nxt, half = self.next_frame_time(), 0.5 * sim.dt
+        same = interval_before is None or interval_before == dt_out
+        if same and sim.time - half <= nxt <= sim.time + dt_out + half:
+            return False
+        self.anchor_index = self.frame_index
+        self.anchor_time = (np.floor((sim.time + half) / dt_out) + 1.0) * dt_out
+        return True
 
     def _series_due_time(self) -> float:
         """A sample is due at the first step whose time t has t + dt > last sample + series_interval."""
@@ -145,13 +167,23 @@ class Output(Term):
     # ---- checkpoints
     def state_dict(self) -> dict:
         out = self.series.state_dict()
-        out.update(frame_index=np.array(self.frame_index), last_frame_step=np.array(self.last_frame_step))
+        out.update(frame_index=np.array(self.frame_index), last_frame_step=np.array(self.last_frame_step),
+                   frame_interval=np.array(self.cfg.run.output_interval), anchor_time=np.array(self.anchor_time),
+                   anchor_index=np.array(self.anchor_index))
         return out
 
     def load_state_dict(self, state: dict) -> None:
         self.series.load_state_dict(state)
         self.frame_index = int(state["frame_index"])
         self.last_frame_step = int(state["last_frame_step"])
+        self.anchor_time = float(state.get("anchor_time", 0.0))
+        self.anchor_index = int(state.get("anchor_index", 0))
+        before = float(state["frame_interval"]) if "frame_interval" in state else None
+        if self.reanchor(before):
+            why = ("the checkpoint's frames had another interval" if before not in (None, self.cfg.run.output_interval)
+                   else "the checkpoint's next frame was not within one interval of its time")
+            self.sim.log(f"frames: after t = {self.sim.time:.4g} s every {self.cfg.run.output_interval:g} s, from "
+                         f"t = {self.anchor_time:.6g} s ({why})")
 
 
 TERM = Output
