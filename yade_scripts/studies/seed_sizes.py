@@ -736,6 +736,25 @@ def _finish_distance_plot(plt, fig, ax, path: Path, xmax: float, what: str, ylab
 # the report section
 # --------------------------------------------------------------------------
 
+#: one exploratory measurement (not an ensemble) of the seed's-words Scale 4 m edge breaks, by hand: run.seed 0
+#: run again to 12.95 s (its frames at 5 and 10 s bit for bit those of the study's member), then branched with
+#: run.output_interval = 0.005 s to 13.12 s; the causes from run.h5 /bonds/broken_cause
+EDGE_REPRODUCTION = (
+    "*The Scale 4 m edge breaks, reproduced* (exploratory, one member: the seed's-words member of run.seed 0 run "
+    "again to 12.95 s, its frames at 5 and 10 s bit for bit the study's, then branched with a frame every step to "
+    "13.12 s): the same 4 surface bonds across the held band's edge broke at the same times (13.062-13.064 s), "
+    "each by the breakage rule at a load of 1.001-1.009 x eps_c, reached smoothly, not jumped. From 12.955 s their "
+    "axial strain climbs from -0.31 to +1.0 x eps_c in 0.11 s (the rotation term adds under 0.02 x eps_c): the top "
+    "particle of the free column at the edge moves downstream at 20 mm/s while the column's middle and bottom move "
+    "upstream at 7-10 mm/s, and it rises at 72 mm/s against the held band, which keeps the lattice's unsettled "
+    "positions (the free ice beside it had settled 52 mm). That follows the calving burst at the notch (1,792 bonds "
+    "between 12.4 and 12.7 s, within 33 m of the front) by about the time the lattice's P wave (1.04 km/s) takes to "
+    "cross the 366 m to the band: the unloading wave, reflected at a rigid boundary. The members of run.seed 0 and 2 "
+    "(lattice shifts 0.005 of a period apart) show it, the member of run.seed 1 (0.33; resumed 4 times) does not. A "
+    "non-reflecting upstream boundary (a damping zone ahead of the band) or a band that settles with the ice would "
+    "remove it; neither is built, and either changes part 1's configuration.")
+
+
 def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[list[str], dict]:
     """Tables, fits and verdicts of the size trend over ``sweeps`` (one arm per sweep or per preset value);
     returns (lines, {arm: fit of broken_percent})."""
@@ -1107,7 +1126,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += missing(0)
     part1 = ("ens_sizes_seed", "ens_sizes_hidem", "ens_sizes_fine")
     lines, fits = size_section(data, part1, doc_dir, "seed_size")
-    L += lines
+    L += lines + [EDGE_REPRODUCTION, ""]
     L += ["### Part 1b: HiDEM's bending weight held at one size", "",
           "HiDEM v2.1.1's rule weighs the rotation by 0.05 m / L (L = 1.1225 Scale): "
           + ", ".join(f"{0.05 / (s * 2 ** (1 / 6)):.4f} rad^-1 at Scale {s:g} m" for s in (6.0, 5.0, 4.0, 3.5, 1.75))
