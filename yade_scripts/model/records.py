@@ -25,8 +25,8 @@ SERIES_KEYS = ("time", "step", "kinetic_energy", "broken_bonds", "max_speed")
 
 class BondLedger:
     """Per bond of the packing (M,): broken flags (bool), breaking times (s; NaN: intact), causes (int8 codes of
-    :data:`glacier_setup.physics.BREAK_CAUSES`; 0: intact) and the load at breakage as (eps + w rot) / eps_c (1; NaN: intact, or a
-    break by one of YADE's own limits, where the rule's load is not evaluated)."""
+    :data:`glacier_setup.physics.BREAK_CAUSES`; 0: intact) and the load at breakage as (eps + w rot) / eps_c
+    (1; NaN: intact, or a break by one of YADE's own limits, where the rule's load is not evaluated)."""
 
     def __init__(self, n_bonds: int, events):
         self.broken = np.zeros(n_bonds, dtype=bool)
@@ -43,8 +43,8 @@ class BondLedger:
 
     def mark(self, idx: np.ndarray, t, cause, ratio=np.nan) -> None:
         """Bonds ``idx`` broke at time ``t`` (s; one time, or one per bond) by ``cause`` (a name of
-        :data:`glacier_setup.physics.BREAK_CAUSES`, or one code per bond) at load ``ratio`` ((eps + w rot) / eps_c; one, or one per bond;
-        NaN: not evaluated); emits ``bonds_broke``."""
+        :data:`glacier_setup.physics.BREAK_CAUSES`, or one code per bond) at load ``ratio`` ((eps + w rot) /
+        eps_c; one, or one per bond; NaN: not evaluated); emits ``bonds_broke``."""
         idx = np.asarray(idx, dtype=np.int64)
         if not len(idx):
             return

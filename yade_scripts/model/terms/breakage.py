@@ -15,8 +15,9 @@ Two parts, both only after fracture is enabled (``fracture.after_time``):
 
 A broken bond carries no force and never heals; the pair becomes a
 Hertz-Mindlin contact while it touches (see :mod:`.contacts`). The breakage
-term owns the bond ledger ``sim.bonds`` (which bonds broke, when; it emits
-``bonds_broke``; and by what and at what load, :data:`glacier_setup.physics.BREAK_CAUSES`), switches fracture on when the fracture phase begins (event
+term owns the bond ledger ``sim.bonds`` (which bonds broke, when, by what
+and at what load, :data:`glacier_setup.physics.BREAK_CAUSES`; it emits
+``bonds_broke``), switches fracture on when the fracture phase begins (event
 ``phase_changed``) and reconciles its ledger with YADE's bonds before every
 frame (event ``before_frame``).
 
