@@ -750,10 +750,11 @@ EDGE_REPRODUCTION = (
     "positions (the free ice beside it had settled 52 mm). That follows the calving burst at the notch (1,792 bonds "
     "between 12.4 and 12.7 s, within 33 m of the front) by about the time the lattice's P wave (1.04 km/s) takes to "
     "cross the 366 m to the band: the unloading wave arriving at a rigid boundary (where its reflection doubles the "
-    "stress, a fixed end of an elastic bar). The members of run.seed 0 and 2 "
-    "(lattice shifts 0.005 of a period apart) show it, the member of run.seed 1 (0.33; resumed 4 times) does not. A "
-    "non-reflecting upstream boundary (a damping zone ahead of the band) or a band that settles with the ice would "
-    "remove it; neither is built, and either changes part 1's configuration.")
+    "stress, a fixed end of an elastic bar). The members of run.seed 0 and 2 (lattice shifts 0.005 of a period "
+    "apart) show it; those of run.seed 1 (0.33, resumed 4 times) and 3 (0.25, run in one go) do not: whether the "
+    "edge breaks depends on where the lattice sits against the band. A non-reflecting upstream boundary (a damping "
+    "zone ahead of the band) or a band that settles with the ice would remove it; neither is built, and either "
+    "changes part 1's configuration.")
 
 
 def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[list[str], dict]:
