@@ -272,14 +272,13 @@ def break_causes(cause: np.ndarray | None, load: np.ndarray | None, broken: np.n
             "wall_unrecorded", "wall_load_max")
     if cause is None:
         return dict.fromkeys(keys)
-    from glacier_setup.physics import cause_code
+    from glacier_setup.physics import cause_code, cause_counts
 
-    rule, yade_limit = cause == cause_code("rule"), np.isin(cause, [cause_code("tension"), cause_code("shear")])
-    lost = cause == cause_code("unrecorded")
-    w_load = load[in_wall & rule] if load is not None else np.zeros(0)
-    return dict(zip(keys, (int(np.sum(broken & rule)), int(np.sum(broken & yade_limit)), int(np.sum(broken & lost)),
-                           int(np.sum(in_wall & rule)), int(np.sum(in_wall & yade_limit)), int(np.sum(in_wall & lost)),
-                           float(np.nanmax(w_load)) if len(w_load) else None)))
+    counts = [cause_counts(cause[broken]), cause_counts(cause[in_wall])]
+    w_load = load[in_wall & (cause == cause_code("rule"))] if load is not None else np.zeros(0)
+    return dict(zip(keys, [n for c in counts for n in (c.get("rule", 0), c.get("tension", 0) + c.get("shear", 0),
+                                                       c.get("unrecorded", 0))]
+                    + [float(np.nanmax(w_load)) if len(w_load) else None]))
 
 
 def early_share(broken_time: np.ndarray, switch: float, early: float = EARLY) -> float | None:

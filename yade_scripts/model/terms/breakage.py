@@ -214,10 +214,9 @@ class Breakage(Term):
         if fresh is not None and fresh.any():
             self._overload(load[fresh] / cfg.strain_threshold)
         O, CohFrictPhys = sim.O, sim.w.CohFrictPhys
-        ratio = load / cfg.strain_threshold
         newly, causes, ratios = [], [], []
         rule, tension = cause_code("rule"), cause_code("tension")
-        for k, r in zip(intact[over].tolist(), ratio[over].tolist()):
+        for k, r in zip(intact[over].tolist(), (load[over] / cfg.strain_threshold).tolist()):
             i, j = int(bonds[k, 0]), int(bonds[k, 1])
             inter = O.interactions[i, j] if O.interactions.has(i, j) else None
             # a bond YADE erased since the last check broke by its tension limit (the rule's pure-tension part)
