@@ -287,6 +287,7 @@ class SettleCfg:
 class BoundaryCfg:
     fix_upstream: float = num("m", ge=0, le=SIZE_MAX, why=WHY_SIZE)
     upstream_dofs: str = field(metadata=dict(pattern="xyzXYZ"))
+    upstream: str = choice("held", "dashpot")
     lateral: str = choice("free", "slip", "fixed")
 
 

@@ -244,6 +244,29 @@ def particle_sets(pos: np.ndarray, geom: Geometry, d: float, lattice: str, fix_u
     return dict(fixed=fixed, margin=margin, bed_layer=bed_layer)
 
 
+def upstream_face(pos: np.ndarray, lattice: str, d: float, tol: float = 0.01) -> np.ndarray:
+    """Indices of the particles that end the lattice's rows at the upstream face (the lowest x of each row).
+
+    A row is the particles of one layer at one y (rows run along x, to ``tol``
+    x d). The face is the rows' first particles that lie within one lattice
+    period along x (:data:`~glacier_setup.lattice.X_PERIOD` x d) of the most
+    upstream particle: a row that starts further downstream (it begins at a
+    notch or a cut, not at the face) is not part of it. Every face particle
+    stands for the cross-section of its row (:func:`glacier_setup.physics.face_area`).
+    """
+    pos = np.asarray(pos, dtype=float).reshape(-1, 3)
+    if not len(pos):
+        return np.zeros(0, dtype=np.int64)
+    key = np.rint(pos[:, 1:3] / (tol * d)).astype(np.int64)
+    order = np.lexsort((pos[:, 0], key[:, 1], key[:, 0]))
+    k = key[order]
+    first = np.ones(len(order), bool)
+    first[1:] = np.any(k[1:] != k[:-1], axis=1)
+    heads = order[first]
+    x_face = pos[:, 0].min()
+    return np.sort(heads[pos[heads, 0] < x_face + X_PERIOD[lattice] * d * (1.0 - 1e-9)])
+
+
 def build_packing(cfg: Config, geometry: Geometry | None = None) -> Packing:
     """Build particles and bonds for a validated configuration.
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, neighbour_vectors
+from .lattice import CELL_VOLUME_FACTOR, LAYER_SPACING, X_PERIOD, neighbour_vectors
 
 # --------------------------------------------------------------------------
 # Calibration of the beam stiffness (the one number the simulator cannot guess)
@@ -603,6 +603,59 @@ def bed_spring_lowering(pos, zb, normal, rest: float, direction: str, onset: str
     on = pos[:, 2] < bed_spring_top(zb, normal, rest, direction, onset)
     zero = zb + rest - pos[:, 2] if direction == "z" else zb + rest / normal[:, 2] - pos[:, 2]
     return np.where(on, zero, 0.0)
+
+
+# --------------------------------------------------------------------------
+# The absorbing upstream boundary
+# --------------------------------------------------------------------------
+
+def lattice_impedance(lattice: str, kn: float, ks: float, diameter: float, density: float) -> np.ndarray:
+    """Plane-wave impedances of the bonded lattice for waves travelling along x (Pa s/m): (Z_xx, Z_xy, Z_xz).
+
+    Z = rho c = sqrt(rho C) with C the lattice's modulus of that wave: C_11 for
+    the P wave (motion along x), C_66 and C_55 for the S waves polarised along y
+    and z (Voigt, :func:`affine_stiffness` times :data:`MEASURED_CORRECTION`,
+    the measured E_x of the calibration). rho is the bulk density (the
+    particles' mass per cell volume, :func:`particle_mass`). For long waves the
+    rotations of the particles play no part (a uniform strain).
+    """
+    C = affine_stiffness(lattice, kn, ks, diameter) * MEASURED_CORRECTION[lattice]
+    return np.sqrt(density * np.array([C[0, 0], C[5, 5], C[4, 4]]))
+
+
+def face_area(lattice: str, diameter: float) -> float:
+    """m^2, the cross-section one row of the lattice (along x) carries: V_cell / a_x.
+
+    V_cell = d^3 / sqrt(2) per particle, a_x = the sites' spacing along a row
+    (:data:`~glacier_setup.lattice.X_PERIOD` x d): HCP d^2 / sqrt(2) (row spacing
+    sqrt(3)/2 d x layer spacing sqrt(2/3) d), FCC d^2 / 2.
+    """
+    return CELL_VOLUME_FACTOR * diameter ** 3 / (X_PERIOD[lattice] * diameter)
+
+
+def face_dashpots(lattice: str, kn: float, ks: float, diameter: float, density: float) -> np.ndarray:
+    """kg/s, the dashpot coefficients (c_x, c_y, c_z) of one particle of an absorbing face normal to x.
+
+    Lysmer and Kuhlemeyer (1969, J. Eng. Mech. Div. ASCE 95, 859-877), the
+    viscous boundary: tractions sigma = -rho c_p v_n and tau = -rho c_s v_t on
+    the face replace the medium beyond it, absorbing a normally incident wave
+    exactly. For the lattice, each row ending at the face carries the area
+    :func:`face_area`, so its end particle gets F_i = -c_i v_i with
+    c = Z A (:func:`lattice_impedance`). The same holds for a chain of masses
+    m on springs k a apart: the force of the missing semi-infinite chain on
+    its end is -sqrt(k m) v = -(m c / a) v, and m c / a = rho c A.
+    """
+    return lattice_impedance(lattice, kn, ks, diameter, density) * face_area(lattice, diameter)
+
+
+def reflection_coefficient(impedance: float, dashpot: float) -> float:
+    """1, velocity reflection of a wave in a medium of impedance Z at a dashpot boundary of c (same units).
+
+    R = (Z - c) / (Z + c): +1 at a free end (c = 0), -1 at a fixed end
+    (c -> infinity), 0 when matched (c = Z); an elastic bar's end condition
+    (e.g. Graff, Wave Motion in Elastic Solids, 1975, section 1.2).
+    """
+    return (impedance - dashpot) / (impedance + dashpot)
 
 
 # --------------------------------------------------------------------------

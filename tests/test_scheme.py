@@ -77,6 +77,19 @@ def test_compiled_engines_put_the_bond_physics_in_the_interaction_loop(make_conf
     assert all(rows[k].period == 1 for k in ("buoyancy", "zoned_drag", "bed_spring", "contacts"))
 
 
+@pytest.mark.parametrize("compiled, cls", [(True, "HidemDashpot"), (False, "PyRunner")])
+def test_the_dashpot_boundary_is_one_engine_after_the_drag(make_config, compiled, cls):
+    """boundary.upstream = "dashpot": one engine every step after the drag, before the integrator; with a held
+    band no boundary engine at all (old checkpoints hold none)."""
+    rows = _plan(make_config, "boundary.upstream=dashpot", compiled=compiled).engine_plan()
+    labels = [r.label for r in rows]
+    k = labels.index("boundary_dashpot")
+    assert rows[k].cls == cls and rows[k].period == 1 and rows[k].group == "forces"
+    assert labels[k + 1:] == ["newton"]
+    held = _plan(make_config, compiled=compiled).engine_plan()
+    assert "boundary_dashpot" not in [r.label for r in held]
+
+
 def test_velocity_update_scheme_falls_back_to_the_python_engines(make_config):
     """damping.scheme = "velocity_update" exists only in the Python engines: the choice says so."""
     from yade_scripts.model.scene import engines_choice

@@ -182,9 +182,10 @@ class ModelPlan:
             self.log(note)
         self.dt_critical = self.plan.dt_critical
         self.dt_run = self.plan.dt_fracture
-        # held particles: the upstream band (boundary.upstream_dofs blocked) and, with lateral = "fixed",
-        # the margins (all blocked); self.fixed marks them all (run.h5 /particles/fixed)
-        upstream = packing.sets["fixed"].copy()
+        # held particles: the upstream band (boundary.upstream_dofs blocked; with boundary.upstream = "dashpot"
+        # none, the boundary term's dashpots take its place) and, with lateral = "fixed", the margins (all
+        # blocked); self.fixed marks them all (run.h5 /particles/fixed)
+        upstream = packing.sets["fixed"].copy() if cfg.boundary.upstream == "held" else np.zeros(self.N, bool)
         self.margin = packing.sets["margin"] & ~upstream
         lateral_fixed = self.margin.copy() if cfg.boundary.lateral == "fixed" else np.zeros(self.N, bool)
         self.fixed = upstream | lateral_fixed

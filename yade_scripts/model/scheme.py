@@ -43,6 +43,7 @@ SCHEME = (
     ("forces", "bed_spring", "bed"),
     ("forces", "drag_zones", "drag"),
     ("forces", "drag_levels", "drag"),
+    ("forces", "boundary", "boundary"),            # boundary.upstream = "dashpot": the absorbing upstream face
     ("integrator", "newton", "integrator"),
 )
 

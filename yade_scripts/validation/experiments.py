@@ -242,6 +242,72 @@ def wave(d: float = 1.0, length: int = 120, section: int = 4, v0: float = 0.01) 
                 arrival=arr.tolist(), speed=speed, young=cfg.ice.young, density=cfg.ice.density, dt=sim.dt)
 
 
+def reflection(end: str = "dashpot", d: float = 1.0, length: int = 100, section: int = 4, pulse: float = 16.0,
+               v0: float = 0.01, engines: str = "compiled") -> dict:
+    """A velocity pulse in a slender bar reflected by its upstream end: ``end`` = "held", "free" or "dashpot".
+
+    The downstream end layer (the last particle of every row) is driven along
+    -x with v(t) = -v0 sin^2(pi t / T) for t < T, then held, with c T =
+    ``pulse`` x d (c = sqrt(E / rho)); the pulse runs upstream to the end
+    under test: its face particles held along x (``boundary.upstream =
+    "held"``, upstream_dofs "x"), free, or with the Lysmer-Kuhlemeyer dashpots
+    (``boundary.upstream = "dashpot"``). A gauge slice at mid-length records
+    its mean x-velocity; the incident peak is the extremum before the
+    reflection can arrive, the reflected one the extremum after it (signed):
+    R = v_reflected / v_incident.
+    """
+    if end not in ("held", "free", "dashpot"):
+        raise ValueError(f"end must be 'held', 'free' or 'dashpot', not {end!r}")
+    from glacier_setup.packing import upstream_face
+
+    sets = [f"particles.diameter={d}", "damping.mode=contact", f"model.engines={engines}"]
+    if end == "dashpot":
+        sets += ["boundary.upstream=dashpot"]
+    else:
+        sets += ["boundary.upstream=held", "boundary.upstream_dofs=x"]
+    cfg = config(*sets)
+    L = length * d
+    pos = box_positions("hcp", d, L, section * d, section * d, even_rows=True)
+    face = upstream_face(pos, "hcp", d)
+    held = np.zeros(len(pos), bool)
+    if end == "held":
+        held[face] = True
+    pk = packing_from_positions(cfg, pos, fixed=held)
+    sim = _sim(cfg, pk)
+    x = pos[:, 0]
+    mirrored = pos * np.array([-1.0, 1.0, 1.0])
+    drive = upstream_face(mirrored, "hcp", d)
+    sim.block(drive, "x")
+    c = math.sqrt(cfg.ice.young / cfg.ice.density)
+    T = pulse * d / c
+    gauge = x.min() + 0.5 * (x.max() - x.min())
+    idx = np.flatnonzero(np.abs(x - gauge) < 0.6 * d)
+    travel = (x.max() - gauge) / c                  # the drive to the gauge
+    back = (x.max() - gauge + 2.0 * (gauge - x.min())) / c   # the drive to the face and back to the gauge
+    t_split = 0.5 * (travel + back) + 0.5 * T       # after the incident pulse has passed, before the reflection
+    t_end = back + 2.0 * T
+    times, vel = [], []
+    while sim.time < t_end:
+        t = sim.time
+        v = -v0 * math.sin(math.pi * t / T) ** 2 if t < T else 0.0
+        sim.set_velocities(drive, (v, 0.0, 0.0))
+        sim.advance()
+        times.append(sim.time)
+        vel.append(float(sim.state.get()["vel"][idx, 0].mean()))
+    times, vel = np.array(times), np.array(vel)
+    first, second = times < t_split, times >= t_split
+    k1 = int(np.argmax(np.abs(vel[first])))
+    k2 = int(np.argmax(np.abs(vel[second])))
+    v_inc, v_ref = float(vel[first][k1]), float(vel[second][k2])
+    boundary = sim.term["boundary"]
+    return dict(end=end, d=d, length=length, section=section, n_particles=pk.n_particles, n_face=len(face),
+                pulse=pulse, v0=v0, incident=v_inc, reflected=v_ref, ratio=v_ref / v_inc,
+                t_incident=float(times[first][k1]), t_reflected=float(times[second][k2]),
+                t_split=t_split, young=cfg.ice.young, density=cfg.ice.density, dt=sim.dt,
+                engines="compiled" if sim.compiled else "python", coefficients=boundary.coef.tolist(),
+                dissipated=sim.dissipated.get("boundary", 0.0))
+
+
 def floating(d: float = 4.0, footprint: int = 12, layers: int = 6, offset: float = 1.0, periods: float = 2.0,
              settle_drag: float = 4.0e3, settle_time: float = 15.0) -> dict:
     """A free, wide block in water: heave period (no drag) and equilibrium freeboard (with drag).
@@ -1118,7 +1184,7 @@ def engine_order(config_path: str = "configs/bench_block.toml", overrides=()) ->
 # registry and command line
 # --------------------------------------------------------------------------
 
-EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, floating, cantilever, tension, tension_periodic, energy, hertz,
+EXPERIMENTS = {f.__name__: f for f in (calibration, uniaxial_block, wave, reflection, floating, cantilever, tension, tension_periodic, energy, hertz,
                                        collision, hidem_pair, drag_decay, buoyancy_rise, bed_spring, drag_profile, bond_pull, bond_rotate,
                                        notched_plate, long_stability, scene_bonds, state_layer_leak, advance_path, engine_order,
                                        engine_pause,

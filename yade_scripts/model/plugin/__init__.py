@@ -41,7 +41,7 @@ YADE_LIB = Path("/usr/lib/x86_64-linux-gnu/yade-double")
 #: the classes the library registers
 CLASSES = ("Law2_ScGeom6D_CohFrictPhys_HidemBeam", "Law2_ScGeom_MindlinPhys_HidemMindlin",
            "Law2_ScGeom_FrictPhys_HidemContact", "HidemBedGrid",
-           "HidemBuoyancy", "HidemZonedDrag", "HidemBedSpring")
+           "HidemBuoyancy", "HidemZonedDrag", "HidemBedSpring", "HidemDashpot")
 
 
 def _venv_candidates() -> list[Path]:

@@ -292,6 +292,28 @@ public:
 REGISTER_SERIALIZABLE(HidemZonedDrag);
 
 /*********************************************************************************************************************
+ * The absorbing boundary: Lysmer-Kuhlemeyer dashpots on absolute velocity, one coefficient per axis
+ *********************************************************************************************************************/
+class HidemDashpot : public PartialEngine {
+public:
+	void action() override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_INIT_CTOR_PY(HidemDashpot,PartialEngine,
+		"Viscous (Lysmer-Kuhlemeyer 1969) boundary of HiDEM on YADE, every step, on the bodies in ids (the particles of an absorbing face; place it before NewtonIntegrator): F_i = -coefficients_i v_i for i = x, y, z on the absolute velocity, the coefficients c = Z A of the lattice's plane-wave impedance Z = sqrt(rho C) times the cross-section A each face particle stands for (glacier_setup.physics.face_dashpots). Blocked degrees of freedom get no force.",
+		((Vector3r,coefficients,Vector3r::Zero(),,"Dashpot coefficients (c_x, c_y, c_z) [kg/s]."))
+		((OpenMPAccumulator<Real>,dissipated,,,"Energy taken out by the dashpots [J]: sum of (c_x v_x^2 + c_y v_y^2 + c_z v_z^2) dt. Writable."))
+		,
+		/* init */
+		,
+		/* ctor */
+		,
+		/* py */
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(HidemDashpot);
+
+/*********************************************************************************************************************
  * HiDEM v2.1.1's bed: a vertical linear spring and dashpot below the onset height
  *********************************************************************************************************************/
 class HidemBedSpring : public PartialEngine {

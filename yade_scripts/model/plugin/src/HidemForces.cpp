@@ -11,7 +11,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((HidemBedGrid)(HidemBuoyancy)(HidemZonedDrag)(HidemBedSpring));
+YADE_PLUGIN((HidemBedGrid)(HidemBuoyancy)(HidemZonedDrag)(HidemBedSpring)(HidemDashpot));
 
 namespace {
 	inline Real clip(Real v, Real lo, Real hi) { return math::max(lo, math::min(hi, v)); } // numpy.clip (no NaN)
@@ -190,6 +190,29 @@ void HidemZonedDrag::action()
 			scene->forces.addTorque(id, -C * st->angVel);
 			p += C * st->angVel.squaredNorm();
 		}
+		dissipated += p * dt;
+	}
+}
+
+/*************************************************************** HidemDashpot */
+
+void HidemDashpot::action()
+{
+	const long n  = long(ids.size());
+	const Real dt = scene->dt;
+	for (long k = 0; k < n; k++) {
+		const Body::id_t        id = ids[size_t(k)];
+		const shared_ptr<Body>& b  = Body::byId(id, scene);
+		if (!b) continue;
+		const State* st = b->state.get();
+		Vector3r     F  = Vector3r::Zero();
+		Real         p  = 0;
+		for (int i = 0; i < 3; i++) {
+			if (st->blockedDOFs & State::axisDOF(i, false)) continue;
+			F[i] = -coefficients[i] * st->vel[i];
+			p += coefficients[i] * st->vel[i] * st->vel[i];
+		}
+		scene->forces.addForce(id, F);
 		dissipated += p * dt;
 	}
 }
