@@ -480,3 +480,19 @@ def test_far_field_breaks_name_how_many_are_weak_bonds():
         "stretches, not by fracture of loaded ice)."]
     assert ss.far_weak_lines("a", [pt([0, 0], [0, 0])]) == []
     assert ss.far_weak_lines("a", [dict(members=[member(0.5)], planned=5, scale=5.0, arm="a", params={})]) == []
+
+
+def test_a_key_added_at_its_neutral_value_keeps_archived_members():
+    """A member archived before boundary.upstream existed (its digest over a TOML without the key) still stands
+    for its point while the point's boundary is the held band it ran with; with the dashpots it does not."""
+    import hashlib
+
+    from glacier_setup.config import dump_toml
+
+    cfg = next(c for _, c in ss.point_configs("ens_sizes_seed"))
+    before = cfg.to_dict()
+    before["boundary"] = {k: v for k, v in before["boundary"].items() if k != "upstream"}
+    rec = {"config_sha256": hashlib.sha256(dump_toml(before).encode()).hexdigest(), "model_revision": 2}
+    assert ss.record_stands(rec, cfg)[0]
+    changed = cfg.replace(**{"boundary.upstream": "dashpot"})
+    assert ss.record_stands(rec, changed)[:2] == (False, "configuration")

@@ -89,12 +89,26 @@ ARCHIVE_NAME = "seed_members.json"   # next to the report's charts (docs/study/)
 ARCHIVE_VERSION = 1
 
 
+#: keys added to the configuration after members were archived, with the value that runs exactly what ran before
+#: the key existed: at that value a key is left out of the digest, so that adding it does not orphan every member
+#: (boundary.upstream = "held": the held band, the only upstream boundary there was)
+DIGEST_NEUTRAL = {"boundary.upstream": "held"}
+
+
 def config_digest(cfg) -> str:
-    """sha256 of a validated configuration's TOML (Config.to_toml): an archived member stands for a point only
-    while the point's configuration is the one it ran."""
+    """sha256 of a validated configuration's TOML (Config.to_toml), without the keys of :data:`DIGEST_NEUTRAL` at
+    their neutral value: an archived member stands for a point only while the point's configuration is the one it
+    ran."""
     import hashlib
 
-    return hashlib.sha256(cfg.to_toml().encode()).hexdigest()
+    from glacier_setup.config import dump_toml
+
+    data = cfg.to_dict()
+    for key, neutral in DIGEST_NEUTRAL.items():
+        section, name = key.split(".")
+        if data.get(section, {}).get(name) == neutral:
+            data[section] = {k: v for k, v in data[section].items() if k != name}
+    return hashlib.sha256(dump_toml(data).encode()).hexdigest()
 
 
 def to_record(s: dict, cfg, git: dict | None = None, *, model_revision: int) -> dict:
@@ -745,8 +759,9 @@ EDGE_REPRODUCTION = (
     "each by the breakage rule at a load of 1.001-1.009 x eps_c, reached smoothly, not jumped. From 12.955 s their "
     "axial strain climbs from -0.31 to +1.0 x eps_c in 0.11 s (the rotation term adds under 0.02 x eps_c): the top "
     "particle of the free column at the edge moves downstream at 20 mm/s while the column's middle and bottom move "
-    "upstream at 7-10 mm/s, and it rises at 72 mm/s against the held band, which keeps the lattice's unsettled "
-    "positions (the free ice beside it had settled 52 mm). That follows the calving burst at the notch (1,792 bonds "
+    "upstream at 7-10 mm/s, and it rises at 72 mm/s. The band holds x only and had settled with the ice: the held "
+    "and free ends of those bonds sank 52.6 and 52.4 mm by 12.95 s, so the edge carried no static step. That "
+    "follows the calving burst at the notch (1,792 bonds "
     "between 12.4 and 12.7 s, within 33 m of the front) by about the time the lattice's P wave (1.04 km/s) takes to "
     "cross the 366 m to the band: the unloading wave arriving at a rigid boundary (where its reflection doubles the "
     "stress, a fixed end of an elastic bar). The members of run.seed 0 and 2 (lattice shifts 0.005 of a period "
