@@ -129,6 +129,25 @@ def test_an_extended_run_equals_a_run_to_the_longer_duration(tmp_path, engines):
     assert r.returncode == 2 and "--from" in r.stderr  # would change the past
 
 
+def test_the_dashpot_boundary_resumes_bit_for_bit(tmp_path):
+    """boundary.upstream = "dashpot" (the compiled HidemDashpot, saved with the scene): a run extended from its
+    final checkpoint equals the run to the longer duration, and its face is not held (its particles move)."""
+    short, long_ = tmp_path / "short", tmp_path / "long"
+    dash = "boundary.upstream=dashpot"
+    hidem("run", BLOCK, "--out", short, "--no-progress", "--quiet", *sets(*QUICK, dash, "run.duration=1.5"),
+          check=True)
+    hidem("run", "--resume", short, "--no-progress", "--quiet", "--set", "run.duration=2.0", check=True)
+    hidem("run", BLOCK, "--out", long_, "--no-progress", "--quiet", *sets(*QUICK, dash, "run.duration=2.0"),
+          check=True)
+    a, b = final(short), final(long_)
+    assert a["frames"] == b["frames"] and np.array_equal(a["broken"], b["broken"])
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=1e-8)
+    with h5py.File(short / "run.h5", "r") as f:
+        x0, fixed = f["particles/position0"][()], f["particles/fixed"][()]
+    face = x0[:, 0] < x0[:, 0].min() + 1.0
+    assert not fixed.any() and np.abs(a["position"][face] - x0[face]).max() > 1e-3
+
+
 def test_a_branch_starts_from_another_runs_checkpoint(tmp_path):
     """Settle once, then fracture with another threshold: the branch equals that run made in one go."""
     settled, branch, one = tmp_path / "settled", tmp_path / "branch", tmp_path / "one"
