@@ -90,7 +90,7 @@ def test_the_dashpot_key_is_validated(make_config):
 
 
 @pytest.mark.yade
-@pytest.mark.parametrize("engines", ["compiled", "python"])
+@pytest.mark.parametrize("engines", ["compiled", pytest.param("python", marks=pytest.mark.slow)])
 def test_dashpot_end_absorbs_the_pulse(engines):
     """|R| <= 0.08 at the dashpot end (closed form -0.01 for the bar against the plane-wave dashpot), and the
     dashpots take out the pulse's energy 3/8 Z A v0^2 T to 10 % (the dispersed tail arrives later)."""
@@ -106,6 +106,7 @@ def test_dashpot_end_absorbs_the_pulse(engines):
     assert r["dissipated"] == pytest.approx(energy, rel=0.1), (r["dissipated"], energy)
 
 
+@pytest.mark.slow
 @pytest.mark.yade
 def test_held_end_reflects_the_pulse_inverted():
     """R = -1 at an end held along x (to 0.1: the lattice's dispersion)."""

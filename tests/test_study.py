@@ -414,6 +414,21 @@ def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
     assert ss.boundary_lines("a", [dict(members=[], planned=5, scale=6.0)]) == []
 
 
+def test_the_boundary_check_counts_weak_bonds_apart():
+    """Members that recorded their weak wall-zone breaks: how many of the bonds are weak (porosity) and how many
+    runs broke a bond of full strength there (a run of 4 weak of 4 does not; one of 1 weak of 4 does)."""
+    def m(seed, weak):
+        return dict(member(0.1, wall=12.9, seed=seed), wall_broken=4, wall_held_broken=0, wall_edge_broken=1,
+                    wall_weak_broken=weak)
+
+    pts = [dict(members=[m(0, 4), m(1, 1)], planned=5, scale=3.5, arm="a", params={})]
+    line = ss.boundary_lines("a", pts)[0]
+    assert ("; 5 of the 8 are weak bonds (bonds.porosity: they carry next to no load and break wherever the lattice "
+            "around them stretches), and 1 of the 2 runs broke a bond of full strength there; the boundary") in line
+    pts[0]["members"] = [m(0, 0), m(1, None)]
+    assert "weak bonds" not in ss.boundary_lines("a", pts)[0]
+
+
 def test_the_boundary_check_says_what_broke_the_wall_zone_bonds():
     """Members that kept their causes say how many wall-zone bonds the breakage rule broke (and at what load) and
     how many YADE's own limits did; members run before causes were kept are counted as not saying."""

@@ -247,6 +247,7 @@ def describe(run_dir: Path) -> dict | None:
         wall_broken=int(in_wall.sum()),
         wall_held_broken=int(np.sum(in_wall & held[pairs[:, 0]] & held[pairs[:, 1]])),
         wall_edge_broken=int(np.sum(in_wall & (held[pairs[:, 0]] != held[pairs[:, 1]]))),
+        wall_weak_broken=int(np.sum(in_wall & weak)),
         **break_causes(cause, load, broken, in_wall),
         shift_fraction=shift_fraction(cfg),
         bands={b: 100.0 * int(np.sum(free & (dist >= b[0]) & (dist < b[1]))) / width for b in BANDS},
@@ -766,9 +767,33 @@ EDGE_REPRODUCTION = (
     "cross the 366 m to the band: the unloading wave arriving at a rigid boundary (where its reflection doubles the "
     "stress, a fixed end of an elastic bar). The members of run.seed 0 and 2 (lattice shifts 0.005 of a period "
     "apart) show it; those of run.seed 1 (0.33, resumed 4 times) and 3 (0.25, run in one go) do not: whether the "
-    "edge breaks depends on where the lattice sits against the band. A non-reflecting upstream boundary (a damping "
-    "zone ahead of the band) or a band that settles with the ice would remove it; neither is built, and either "
-    "changes part 1's configuration.")
+    "edge breaks depends on where the lattice sits against the band. Part 1's runs keep the held band; an "
+    "absorbing boundary is an option now (next paragraph).")
+
+#: exploratory single runs (not ensembles) of the two configurations whose held band broke bonds, run again from
+#: the start with boundary.upstream = "dashpot" and nothing else changed (folders outside runs/, by hand); the
+#: numbers from their run.h5 against the study's members of the same configuration
+DASHPOT_CHECK = (
+    "*An absorbing upstream boundary* (`boundary.upstream = \"dashpot\"`: nothing is held; the particles ending the "
+    "lattice's rows at the upstream face get Lysmer and Kuhlemeyer's dashpots, F = -c v with c = sqrt(rho C) A, the "
+    "lattice's plane-wave impedance times a row's cross-section; a pulse in a slender bar reflects -0.96 at a held "
+    "end, +0.94 at a free one and -0.044 at the dashpots, `tests/test_boundary.py`). Exploratory, one run each of "
+    "the members whose held band broke bonds, run again from the start with only this key changed. The seed's "
+    "words, Scale 4 m, run.seed 0: no bond broke in the wall zone (held: 4, and 4 in the near-copy of run.seed 2); "
+    "the wall zone's largest axial strain in the frames stayed 0.16-0.25 x eps_c through the fracture phase (its "
+    "settled 0.18), where the held band's edge reached 0.58; 3264 bonds broke in all (1.213 %; 1.405 % held, and "
+    "the held members' mean 1.199 [0.815, 1.582] %), all within 60 m of the front. The strip drifted upstream as a "
+    "whole, 3.5 mm by 10 s and 13.9 mm by 15 s at the face (11-14 mm along the strip: a translation, the strain "
+    "along the flow as held): the recoil of the calving that the held band took up. The dashpots cost 0.04 % of "
+    "the stepping. HiDEM's preset, Scale 3.5 m, run.seed 1: 16 bonds broke in the wall zone (held: 1, across the "
+    "band's edge), every one a weak bond near the surface (bonds.porosity), by the rule at 1.00-1.02 x eps_c, "
+    "between 12.89 and 12.98 s in order from 77 m to 25 m from the upstream end: a wave running upstream at about "
+    "670 m/s, not the boundary; the held member's one bond was a weak bond too. Beyond 100 m from the front 120 "
+    "bonds broke (86 weak; held: 43, all weak), 6159 in all (2.200 %; held 2.076 %); the face drifted 12.6 mm "
+    "upstream by 15 s. So the dashpots remove the seed's-words edge breaks in the one member tried, while in "
+    "HiDEM's arm the wall zone's breaks are weak bonds that a passing wave breaks anywhere, which no boundary "
+    "removes: the check there counts bonds of full strength (above). Single runs, chaotic: no verdict on the "
+    "totals. Part 1 would switch to the dashpots only after a check at every size, and then all its runs again.")
 
 
 def size_section(data: dict, sweeps: tuple, doc_dir: Path, stem: str) -> tuple[list[str], dict]:
@@ -833,8 +858,15 @@ def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
         split = (f"; of their {sum(n_b)} bonds {sum(n_h)} have both ends in the held band (held along the flow, "
                  f"free to rotate), {sum(n_e)} cross its edge (one end held) and {sum(n_b) - sum(n_h) - sum(n_e)} "
                  "lie downstream of it")
+    n_w = [m.get("wall_weak_broken") for m in ms]
+    weak = ""
+    if all(v is not None for v in n_w) and sum(n_w):
+        k_i = sum(b > w for b, w in zip(n_b, n_w))
+        weak = (f"; {sum(n_w)} of the {sum(n_b)} are weak bonds (bonds.porosity: they carry next to no load and "
+                f"break wherever the lattice around them stretches), and {k_i} of the {len(runs)} runs broke a bond "
+                "of full strength there")
     return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}"
-            f"{wall_cause_words(ms)}; the boundary is not clear of breaks at every size."]
+            f"{wall_cause_words(ms)}{weak}; the boundary is not clear of breaks at every size."]
 
 
 def wall_cause_words(ms: list[dict]) -> str:
@@ -1142,7 +1174,7 @@ def section(data: dict, runs: Path, doc_dir: Path, costed: list | None = None,
     L += missing(0)
     part1 = ("ens_sizes_seed", "ens_sizes_hidem", "ens_sizes_fine")
     lines, fits = size_section(data, part1, doc_dir, "seed_size")
-    L += lines + [EDGE_REPRODUCTION, ""]
+    L += lines + [EDGE_REPRODUCTION, "", DASHPOT_CHECK, ""]
     L += ["### Part 1b: HiDEM's bending weight held at one size", "",
           "HiDEM v2.1.1's rule weighs the rotation by 0.05 m / L (L = 1.1225 Scale): "
           + ", ".join(f"{0.05 / (s * 2 ** (1 / 6)):.4f} rad^-1 at Scale {s:g} m" for s in (6.0, 5.0, 4.0, 3.5, 1.75))
