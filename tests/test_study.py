@@ -416,15 +416,20 @@ def test_the_upstream_boundary_check_counts_runs_and_splits_the_held_band():
 
 def test_the_boundary_check_counts_weak_bonds_apart():
     """Members that recorded their weak wall-zone breaks: how many of the bonds are weak (porosity) and how many
-    runs broke a bond of full strength there (a run of 4 weak of 4 does not; one of 1 weak of 4 does)."""
+    runs broke a bond of full strength there (a run of 4 weak of 4 does not; one of 1 weak of 4 does); with none
+    of full strength the verdict says so."""
     def m(seed, weak):
         return dict(member(0.1, wall=12.9, seed=seed), wall_broken=4, wall_held_broken=0, wall_edge_broken=1,
                     wall_weak_broken=weak)
 
     pts = [dict(members=[m(0, 4), m(1, 1)], planned=5, scale=3.5, arm="a", params={})]
     line = ss.boundary_lines("a", pts)[0]
-    assert ("; 5 of the 8 are weak bonds (bonds.porosity: they carry next to no load and break wherever the lattice "
-            "around them stretches), and 1 of the 2 runs broke a bond of full strength there; the boundary") in line
+    assert ("; weak bonds (bonds.porosity: they carry next to no load and break wherever the lattice around them "
+            "stretches): 5 of them, and 1 of the 2 runs broke a bond of full strength there; the boundary is not "
+            "clear of breaks at every size.") in line
+    pts[0]["members"] = [m(0, 4), m(1, 4)]
+    assert ss.boundary_lines("a", pts)[0].endswith(
+        "0 of the 2 runs broke a bond of full strength there; the boundary broke no bond of full strength at any size.")
     pts[0]["members"] = [m(0, 0), m(1, None)]
     assert "weak bonds" not in ss.boundary_lines("a", pts)[0]
 

@@ -782,7 +782,7 @@ DASHPOT_CHECK = (
     "words, Scale 4 m, run.seed 0: no bond broke in the wall zone (held: 4, and 4 in the near-copy of run.seed 2); "
     "the wall zone's largest axial strain in the frames stayed 0.16-0.25 x eps_c through the fracture phase (its "
     "settled 0.18), where the held band's edge reached 0.58; 3264 bonds broke in all (1.213 %; 1.405 % held, and "
-    "the held members' mean 1.199 [0.815, 1.582] %), all within 60 m of the front. The strip drifted upstream as a "
+    "0.97-1.41 % for the five held members), all within 60 m of the front. The strip drifted upstream as a "
     "whole, 3.5 mm by 10 s and 13.9 mm by 15 s at the face (11-14 mm along the strip: a translation, the strain "
     "along the flow as held): the recoil of the calving that the held band took up. The dashpots cost 0.04 % of "
     "the stepping. HiDEM's preset, Scale 3.5 m, run.seed 1: 16 bonds broke in the wall zone (held: 1, across the "
@@ -859,14 +859,16 @@ def boundary_lines(arm: str, pts: list[dict]) -> list[str]:
                  f"free to rotate), {sum(n_e)} cross its edge (one end held) and {sum(n_b) - sum(n_h) - sum(n_e)} "
                  "lie downstream of it")
     n_w = [m.get("wall_weak_broken") for m in ms]
-    weak = ""
+    weak, verdict = "", "the boundary is not clear of breaks at every size"
     if all(v is not None for v in n_w) and sum(n_w):
         k_i = sum(b > w for b, w in zip(n_b, n_w))
-        weak = (f"; {sum(n_w)} of the {sum(n_b)} are weak bonds (bonds.porosity: they carry next to no load and "
-                f"break wherever the lattice around them stretches), and {k_i} of the {len(runs)} runs broke a bond "
-                "of full strength there")
+        weak = (f"; weak bonds (bonds.porosity: they carry next to no load and break wherever the lattice around "
+                f"them stretches): {sum(n_w)} of them, and {k_i} of the {len(runs)} runs broke a bond of full "
+                "strength there")
+        if k_i == 0:
+            verdict = "the boundary broke no bond of full strength at any size"
     return [f"{head}: {k} of {len(runs)} runs ({100 * lo:.2g}-{100 * hi:.0f} % of runs, 95 %, Clopper-Pearson){split}"
-            f"{wall_cause_words(ms)}{weak}; the boundary is not clear of breaks at every size."]
+            f"{wall_cause_words(ms)}{weak}; {verdict}."]
 
 
 def wall_cause_words(ms: list[dict]) -> str:
