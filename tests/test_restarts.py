@@ -102,7 +102,7 @@ def test_sigkill_in_the_first_second_resumes_from_zero_to_the_same_end(tmp_path)
     np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=1e-8)
 
 
-@pytest.mark.parametrize("engines", ["compiled", "python"])
+@pytest.mark.parametrize("engines", ["compiled", pytest.param("python", marks=pytest.mark.slow)])
 def test_an_extended_run_equals_a_run_to_the_longer_duration(tmp_path, engines):
     """--resume DIR --set run.duration=T continues a finished run from its final checkpoint, with either kind of
     engines (the checkpoint records its kind and the resumed scene runs the same engines)."""

@@ -248,14 +248,14 @@ CHECKS: list[Check] = [
           tier="slow"),   # minutes: a column settling afloat
     Check("float_drift", "Floating", "Horizontal drift of the floating block / d", (_FLOAT,),
           lambda rs: rs[0]["horizontal_drift"] / rs[0]["d"], lambda rs: 0.0, Tolerance("below", 0.01),
-          "no horizontal force on a symmetric block", "symmetry", d=4.0),
+          "no horizontal force on a symmetric block", "symmetry", d=4.0, tier="slow"),   # the same settling
     Check("float_rest", "Floating", "Largest speed after settling under water drag (m/s)", (_FLOAT,),
           lambda rs: rs[0]["residual_speed"], lambda rs: 0.0, Tolerance("below", 1e-3),
-          "drag brings the block to rest", "seed 1.2", d=4.0),
+          "drag brings the block to rest", "seed 1.2", d=4.0, tier="slow"),
     Check("heave", "Floating", "Heave period of a free block", (_FLOAT,),
           lambda rs: rs[0]["heave_period"] if rs[0]["heave_extrema"] >= 3 else float("nan"),
           lambda rs: theory.heave_period(rs[0]["H_eff"], RHO, RHO_W, G), Tolerance("rel", 0.10),
-          "2 pi sqrt(rho_i H / (rho_w g))", "hydrostatic spring rho_w g A on mass rho_i H A", d=4.0),
+          "2 pi sqrt(rho_i H / (rho_w g))", "hydrostatic spring rho_w g A on mass rho_i H A", d=4.0, tier="slow"),
     # ---- bending
     Check("cantilever", "Bending", "Cantilever plate strip, span/depth 9.3, 6 layers", (_CANT,),
           lambda rs: rs[0]["deflection"] if rs[0]["span_length"] / rs[0]["depth_eff"] >= 8 else float("nan"),
