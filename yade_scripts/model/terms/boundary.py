@@ -19,8 +19,9 @@ wave, C_66 and C_55 for the S waves; :func:`glacier_setup.physics.lattice_impeda
 and A the cross-section of one row (:func:`glacier_setup.physics.face_area`).
 A normally incident long wave is absorbed: R = (Z - c) / (Z + c) = 0
 (:func:`glacier_setup.physics.reflection_coefficient`). The face holds no
-static load: at rest it creeps at F / c (the fixed strip's band carries
-12.7 kN per m of width at rest: about 0.1 mm/s for its face). The velocity is
+static load, and nothing takes up the strip's momentum: on the fixed strip at
+Scale 4 m (frictionless bed) the whole strip drifted upstream, 3.5 mm by the
+end of settling (10 s) and 13.9 mm by 15 s, the recoil of its calving. The velocity is
 the absolute one of the step's force evaluation (leapfrog's v_(n-1/2), as the
 drag). The energy the dashpots take out, sum c v^2 dt, is
 ``sim.dissipated["boundary"]`` (J).
@@ -57,6 +58,7 @@ class Boundary(Term):
         else:
             self.coef = np.zeros(3)
             self.face = np.zeros(0, dtype=np.int64)
+        self.free_axes = sim.dof_free[self.face, :3] > 0   # blocked axes get no force (as HidemDashpot)
         self.engine = None
         self.dissipated = 0.0   # J, taken out by the Python engine's dashpots
 
@@ -97,7 +99,7 @@ class Boundary(Term):
         sim = self.sim
         if not len(self.face):
             return
-        v = sim.state.get().vel[self.face] * (sim.dof_free[self.face, :3] > 0)   # blocked axes: no force
+        v = sim.state.get().vel[self.face] * self.free_axes
         F = -v * self.coef
         self.dissipated += float(np.sum(self.coef * v * v)) * sim.dt
         V, forces = sim.Vector3, sim.O.forces
